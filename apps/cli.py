@@ -1,0 +1,62 @@
+"""The ``xframe`` command: one sub-command per front-end module.
+
+Each front-end module exposes ``add_parser(subparsers)`` and ``run(args) -> int``.
+Bad input exits 2 with one line on stderr naming the file and the place.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from engine.errors import InputError
+
+# sub-command -> module under xframe_apps; imported lazily so `xframe info` never loads wgpu.
+COMMANDS = {
+    "view": "viewer",
+    "walk": "walkthrough",
+    "capture": "capture",
+    "info": "info",
+    "bench": "bench",
+}
+
+
+class UsageError(Exception):
+    """Bad command-line input: reported as one line, exit code 2."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # argparse's default prints usage; keep it to one line
+        raise UsageError(f"{self.prog}: {message}")
+
+
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    parser = _Parser(prog="xframe", description="Direct3D 9 techniques on wgpu, from .x files")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+    for name, module in COMMANDS.items():
+        if only is not None and name != only:
+            # keep the others listed in --help without importing their modules
+            sub.add_parser(name, help=f"see `xframe {name} --help`")
+            continue
+        mod = importlib.import_module(f"xframe_apps.{module}")
+        mod.add_parser(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    command = next((a for a in argv if not a.startswith("-")), None)
+    try:
+        parser = build_parser(command if command in COMMANDS else None)
+        args = parser.parse_args(argv)
+        return int(args.run(args) or 0)
+    except (UsageError, InputError) as exc:
+        print(" ".join(str(exc).split()), file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,10 @@
+"""The one base class for bad user input (files, arguments, material files).
+
+The CLI turns any InputError into one line on stderr and exit code 2; its message must name
+the file and the place (line:column or byte offset) where that applies.
+"""
+from __future__ import annotations
+
+
+class InputError(ValueError):
+    """Bad input from the user: a file, an argument, a setting."""
