@@ -9,15 +9,14 @@ import argparse
 import importlib
 import sys
 
-from engine.errors import InputError
+from engine.errors import InputError, SetupError
 
 # sub-command -> module under xframe_apps; imported lazily so `xframe info` never loads wgpu.
+# `walk` and `bench` join when they exist (issues 4 and later); until then they are absent.
 COMMANDS = {
     "view": "viewer",
-    "walk": "walkthrough",
     "capture": "capture",
     "info": "info",
-    "bench": "bench",
 }
 
 
@@ -51,7 +50,7 @@ def main(argv: list[str] | None = None) -> int:
         parser = build_parser(command if command in COMMANDS else None)
         args = parser.parse_args(argv)
         return int(args.run(args) or 0)
-    except (UsageError, InputError) as exc:
+    except (UsageError, InputError, SetupError) as exc:
         print(" ".join(str(exc).split()), file=sys.stderr)
         return 2
     except KeyboardInterrupt:

@@ -8,3 +8,10 @@ from __future__ import annotations
 
 class InputError(ValueError):
     """Bad input from the user: a file, an argument, a setting."""
+
+
+class SetupError(RuntimeError):
+    """The machine lacks something xframe needs (a Vulkan driver, a display).
+
+    Reported like InputError: one line that says what to install, exit code 2.
+    """

@@ -1,0 +1,73 @@
+"""`xframe capture`: headless render of a scene to PNG (one frame or a numbered sequence)."""
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+from pathlib import Path
+
+from engine.errors import InputError
+
+_SIZE = re.compile(r"^\s*(\d+)\s*[xX]\s*(\d+)\s*$")
+MAX_SIZE = 16384  # the largest texture dimension wgpu guarantees to allow
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    m = _SIZE.match(text)
+    if not m:
+        raise InputError(f"--size {text!r}: expected WIDTHxHEIGHT, e.g. 1280x720")
+    w, h = int(m.group(1)), int(m.group(2))
+    if w <= 0 or h <= 0:
+        raise InputError(f"--size {text}: width and height must be at least 1")
+    if w > MAX_SIZE or h > MAX_SIZE:
+        raise InputError(f"--size {text}: at most {MAX_SIZE} pixels a side")
+    return w, h
+
+
+def frame_paths(out: Path, frames: int) -> list[Path]:
+    """One frame: OUT itself; N frames: OUT's stem + _0000 ... (out.png -> out_0000.png)."""
+    if frames == 1:
+        return [out]
+    return [out.with_name(f"{out.stem}_{i:04d}{out.suffix or '.png'}") for i in range(frames)]
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("capture", help="render a scene headless to PNG",
+                       description="Render a built-in scene (or .x file) offscreen and write PNG(s).")
+    p.add_argument("scene", nargs="?", default="demo", help="built-in scene name or FILE.x (default: demo)")
+    p.add_argument("--out", required=True, help="output PNG; with --frames N, OUT_0000.png ...")
+    p.add_argument("--size", default="1280x720", help="WIDTHxHEIGHT (default 1280x720)")
+    p.add_argument("--time", type=float, default=0.0, help="scene time in seconds of the first frame")
+    p.add_argument("--frames", type=int, default=1, help="number of frames (default 1)")
+    p.add_argument("--fps", type=float, default=30.0, help="frames per second of a sequence (default 30)")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from engine.capture import Capturer, CaptureSpec, load_scene
+    from engine.image import check_writable, write_png
+
+    width, height = parse_size(args.size)
+    if args.frames < 1:
+        raise InputError(f"--frames {args.frames}: must be at least 1")
+    if not args.fps > 0:
+        raise InputError(f"--fps {args.fps}: must be positive")
+    if args.time != args.time or args.time < 0:
+        raise InputError(f"--time {args.time}: must be a non-negative number of seconds")
+    load_scene(args.scene)  # bad scene names fail before any GPU work
+    paths = frame_paths(Path(args.out), args.frames)
+    check_writable(paths[0])
+
+    from engine.gpu.context import get_context
+
+    cap = Capturer(get_context(), CaptureSpec(args.scene, width, height))
+    for i, path in enumerate(paths):
+        write_png(path, cap.frame(args.time + i / args.fps))
+    print(paths[0] if len(paths) == 1 else f"{paths[0]} .. {paths[-1]} ({len(paths)} frames)")
+    return 0
+
+
+if __name__ == "__main__":
+    from xframe_apps.cli import main
+
+    sys.exit(main(["capture", *sys.argv[1:]]))

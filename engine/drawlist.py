@@ -1,0 +1,112 @@
+"""What the renderer draws: CPU-side meshes, materials, instances, camera and light.
+
+Everything here is NumPy data (no wgpu), so scenes can be built and inspected without a GPU and
+GPU objects can be rebuilt from it after a device loss. Matrices follow engine.d3dx (row vectors).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from engine import d3dx
+
+
+@dataclass
+class MeshData:
+    """Triangle mesh, D3D winding: front faces clockwise as seen by the viewer."""
+
+    name: str
+    positions: np.ndarray  # (V, 3) float32
+    normals: np.ndarray  # (V, 3) float32
+    uvs: np.ndarray  # (V, 2) float32, D3D convention: v grows downwards
+    indices: np.ndarray  # (T*3,) uint32
+
+    def __post_init__(self):
+        self.positions = np.ascontiguousarray(self.positions, np.float32).reshape(-1, 3)
+        self.normals = np.ascontiguousarray(self.normals, np.float32).reshape(-1, 3)
+        self.uvs = np.ascontiguousarray(self.uvs, np.float32).reshape(-1, 2)
+        self.indices = np.ascontiguousarray(self.indices, np.uint32).reshape(-1)
+        n = len(self.positions)
+        if len(self.normals) != n or len(self.uvs) != n:
+            raise ValueError(f"mesh {self.name!r}: positions, normals and uvs differ in length")
+        if self.indices.size % 3 or (self.indices.size and int(self.indices.max()) >= n):
+            raise ValueError(f"mesh {self.name!r}: indices are not triangles over {n} vertices")
+
+    def interleaved(self) -> np.ndarray:
+        """(V, 8) float32: position, normal, uv, matching engine.gpu.layouts.VERTEX_LAYOUT."""
+        return np.concatenate([self.positions, self.normals, self.uvs], axis=1)
+
+
+@dataclass
+class Texture:
+    """RGBA8 pixels in sRGB encoding (as image files store them), top row first."""
+
+    name: str
+    pixels: np.ndarray  # (H, W, 4) uint8
+
+    def __post_init__(self):
+        self.pixels = np.ascontiguousarray(self.pixels, np.uint8)
+        if self.pixels.ndim != 3 or self.pixels.shape[2] != 4:
+            raise ValueError(f"texture {self.name!r}: expected (H, W, 4) uint8 pixels")
+
+
+@dataclass
+class Material:
+    """D3DMATERIAL9-like colours, in linear space, plus an optional diffuse texture."""
+
+    name: str
+    diffuse: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0)
+    specular: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    power: float = 0.0
+    emissive: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    texture: Texture | None = None
+    lit: bool = True  # False: colour = diffuse * texture + emissive (no lighting)
+
+
+@dataclass
+class Instance:
+    mesh: int  # index into DrawList.meshes
+    material: int  # index into DrawList.materials
+    world: np.ndarray = field(default_factory=d3dx.identity)
+
+
+@dataclass
+class Camera:
+    eye: tuple[float, float, float]
+    at: tuple[float, float, float]
+    up: tuple[float, float, float] = (0.0, 1.0, 0.0)
+    fovy: float = np.pi / 4
+    znear: float = 0.1
+    zfar: float = 100.0
+
+    def view(self) -> np.ndarray:
+        return d3dx.look_at_lh(self.eye, self.at, self.up)
+
+    def projection(self, aspect: float) -> np.ndarray:
+        return d3dx.perspective_fov_lh(self.fovy, aspect, self.znear, self.zfar)
+
+
+@dataclass
+class Light:
+    """One directional light, D3DLIGHT_DIRECTIONAL: `direction` is where the light travels."""
+
+    direction: tuple[float, float, float] = (0.4, -1.0, 0.6)
+    color: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    ambient: tuple[float, float, float] = (0.2, 0.2, 0.2)
+
+
+@dataclass
+class DrawList:
+    meshes: list[MeshData]
+    materials: list[Material]
+    instances: list[Instance]
+    camera: Camera
+    light: Light = field(default_factory=Light)
+    clear_color: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.0)
+
+    def worlds(self) -> np.ndarray:
+        """(N, 4, 4) float32 world matrices, one per instance."""
+        if not self.instances:
+            return np.zeros((0, 4, 4), np.float32)
+        return np.stack([np.asarray(i.world, np.float32) for i in self.instances])

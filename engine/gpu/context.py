@@ -1,0 +1,189 @@
+"""The one GPU context: adapter choice, optional features, and device-loss recovery.
+
+Adapter choice (environment variable XFRAME_ADAPTER):
+  auto      hardware Vulkan adapter first, then a CPU one (Mesa lavapipe)   [default]
+  hardware  only a discrete/integrated GPU
+  cpu       only a CPU adapter (lavapipe); what CI and the goldens use
+  any other value is matched, case-insensitively, against the adapter's device name.
+
+Like a D3D9 device after Reset, the device can be lost and re-created: everything that owns
+GPU objects registers a rebuild callback and re-creates them from its CPU-side data.
+"""
+from __future__ import annotations
+
+import logging
+import os
+import tempfile
+import weakref
+from dataclasses import dataclass
+
+import wgpu
+
+from engine.errors import SetupError
+
+log = logging.getLogger("xframe.gpu")
+
+# Optional features the engine uses when present; each technique checks Capabilities.
+OPTIONAL_FEATURES = (
+    "timestamp-query",
+    "timestamp-query-inside-passes",
+    "clip-distances",
+    "depth32float-stencil8",
+    "float32-filterable",
+    "indirect-first-instance",
+)
+
+INSTALL_HINT = (
+    "no Vulkan adapter found: install a Vulkan driver, e.g. "
+    "`sudo apt-get install mesa-vulkan-drivers libvulkan1` (Mesa lavapipe runs on the CPU)"
+)
+
+_HARDWARE_TYPES = ("DiscreteGPU", "IntegratedGPU", "VirtualGPU")
+
+
+@dataclass(frozen=True)
+class Capabilities:
+    """What the device can do; techniques degrade (with a logged notice) when a flag is False."""
+
+    timestamps: bool
+    timestamps_inside_passes: bool
+    clip_distances: bool
+    depth32float_stencil8: bool
+    float32_filterable: bool
+    indirect_first_instance: bool
+
+    @classmethod
+    def from_features(cls, features) -> Capabilities:
+        f = set(features)
+        return cls(
+            timestamps="timestamp-query" in f,
+            timestamps_inside_passes="timestamp-query-inside-passes" in f,
+            clip_distances="clip-distances" in f,
+            depth32float_stencil8="depth32float-stencil8" in f,
+            float32_filterable="float32-filterable" in f,
+            indirect_first_instance="indirect-first-instance" in f,
+        )
+
+
+def _describe(adapter) -> str:
+    info = adapter.info
+    return f"{info.get('device', '?')} ({info.get('adapter_type', '?')}, {info.get('backend_type', '?')})"
+
+
+_instance_configured = False
+
+
+def _quiet_wsi() -> None:
+    # Mesa's Wayland WSI prints "XDG_RUNTIME_DIR is invalid" on every enumeration when the
+    # variable is unset (headless CI); a private empty runtime dir keeps stderr clean.
+    if not os.environ.get("XDG_RUNTIME_DIR"):
+        path = os.path.join(tempfile.gettempdir(), f"xframe-runtime-{os.getuid()}")
+        os.makedirs(path, mode=0o700, exist_ok=True)
+        os.environ["XDG_RUNTIME_DIR"] = path
+
+
+def _vulkan_adapters():
+    global _instance_configured
+    if not _instance_configured:
+        _quiet_wsi()
+        # Vulkan only: the GL backend would also find llvmpipe but lacks features we rely on.
+        # (Ineffective if another library made the instance first; the filter below still holds.)
+        wgpu.backends.wgpu_native.extras.set_instance_extras(backends=["Vulkan"])
+        _instance_configured = True
+    adapters = [a for a in wgpu.gpu.enumerate_adapters_sync() if a.info.get("backend_type") == "Vulkan"]
+    return adapters
+
+
+def choose_adapter(preference: str | None = None):
+    """Pick the adapter per XFRAME_ADAPTER (or `preference`); SetupError when none fits."""
+    pref = (preference or os.environ.get("XFRAME_ADAPTER") or "auto").strip().lower()
+    adapters = _vulkan_adapters()
+    if not adapters:
+        raise SetupError(INSTALL_HINT)
+    hardware = [a for a in adapters if a.info.get("adapter_type") in _HARDWARE_TYPES]
+    cpu = [a for a in adapters if a.info.get("adapter_type") == "CPU"]
+    if pref == "auto":
+        pick = (hardware + cpu + adapters)[:1]
+    elif pref == "hardware":
+        pick = hardware[:1]
+    elif pref in ("cpu", "lavapipe", "llvmpipe"):
+        pick = cpu[:1]
+    else:
+        pick = [a for a in adapters if pref in a.info.get("device", "").lower()][:1]
+    if not pick:
+        found = ", ".join(_describe(a) for a in adapters)
+        raise SetupError(f"XFRAME_ADAPTER={pref}: no matching Vulkan adapter (found: {found})")
+    return pick[0]
+
+
+class GPUContext:
+    """Adapter + device + queue, shared by every window and offscreen target."""
+
+    def __init__(self, adapter=None):
+        self.adapter = adapter if adapter is not None else choose_adapter()
+        self.features = tuple(f for f in OPTIONAL_FEATURES if f in self.adapter.features)
+        self.caps = Capabilities.from_features(self.features)
+        self.generation = 0
+        self._owners: list[weakref.ref] = []  # rebuilt in registration order
+        self.device = self._request_device()
+        from engine.gpu.shaders import ShaderCache  # registered first: owners compile through it
+
+        self.shaders = ShaderCache(self)
+        log.info("adapter: %s; features: %s", self.describe(), ", ".join(self.features) or "none")
+
+    def describe(self) -> str:
+        return _describe(self.adapter)
+
+    @property
+    def queue(self):
+        return self.device.queue
+
+    def _request_device(self):
+        limits = {}
+        try:
+            # storage buffers hold bone palettes and per-object data: ask for what the adapter has
+            limits["max-storage-buffer-binding-size"] = self.adapter.limits["max-storage-buffer-binding-size"]
+            limits["max-buffer-size"] = self.adapter.limits["max-buffer-size"]
+        except (KeyError, TypeError):
+            limits = {}
+        return self.adapter.request_device_sync(
+            label=f"xframe-device-{self.generation}",
+            required_features=list(self.features),
+            required_limits=limits,
+        )
+
+    # --- device loss -------------------------------------------------------------------------
+    def on_rebuild(self, owner) -> None:
+        """Register `owner`: after a device loss, `owner.rebuild(ctx)` re-creates its GPU objects.
+
+        Held weakly, so registering never keeps a scene or target alive.
+        """
+        self._owners.append(weakref.ref(owner))
+
+    def lose_device(self) -> None:
+        """Destroy the device, as a driver reset would (tests and the viewer's debug menu)."""
+        self.device.destroy()
+
+    def recreate(self) -> None:
+        """New device from the same adapter; every registered owner rebuilds in registration order."""
+        self.generation += 1
+        self.device = self._request_device()
+        live = []
+        for ref in self._owners:
+            owner = ref()
+            if owner is not None:
+                owner.rebuild(self)
+                live.append(ref)
+        self._owners = live
+        log.info("device re-created (generation %d), %d owners rebuilt", self.generation, len(live))
+
+
+_context: GPUContext | None = None
+
+
+def get_context() -> GPUContext:
+    """The process-wide context (one device for all windows, like D3D9's one device)."""
+    global _context
+    if _context is None:
+        _context = GPUContext()
+    return _context

@@ -1,0 +1,46 @@
+"""Uniform and vertex layouts, declared once; shaders/common/frame.wgsl mirrors them.
+
+tests/gpu/test_layouts.py checks these offsets against the WGSL structs.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+f4 = np.float32
+
+# group 0: per frame (uniform) and per object (storage, indexed by instance_index)
+FRAME = np.dtype([
+    ("view_proj", f4, (4, 4)),  # D3D row-vector matrices, uploaded unchanged (see DESIGN)
+    ("view", f4, (4, 4)),
+    ("camera_pos", f4, 4),
+    ("light_dir", f4, 4),  # xyz: direction the light travels
+    ("light_color", f4, 4),
+    ("ambient", f4, 4),
+])
+
+OBJECT = np.dtype([
+    ("world", f4, (4, 4)),
+    ("normal_matrix", f4, (4, 4)),  # inverse transpose of world's upper 3x3
+])
+
+# group 1: per material (uniform + texture + sampler)
+MATERIAL = np.dtype([
+    ("diffuse", f4, 4),
+    ("specular", f4, 4),  # rgb + power
+    ("emissive", f4, 4),  # rgb + lit flag (1 lit, 0 unlit)
+])
+
+GROUP_FRAME, GROUP_MATERIAL = 0, 1
+BINDING_FRAME, BINDING_OBJECTS = 0, 1
+BINDING_MATERIAL, BINDING_TEXTURE, BINDING_SAMPLER = 0, 1, 2
+
+VERTEX_STRIDE = 32
+VERTEX_ATTRIBUTES = [
+    {"shader_location": 0, "offset": 0, "format": "float32x3"},  # position
+    {"shader_location": 1, "offset": 12, "format": "float32x3"},  # normal
+    {"shader_location": 2, "offset": 24, "format": "float32x2"},  # uv
+]
+VERTEX_LAYOUT = {"array_stride": VERTEX_STRIDE, "step_mode": "vertex", "attributes": VERTEX_ATTRIBUTES}
+
+# WGSL struct name -> dtype, for the layout test
+WGSL_STRUCTS = {"Frame": FRAME, "Object": OBJECT, "Material": MATERIAL}

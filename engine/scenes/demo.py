@@ -1,0 +1,40 @@
+"""The demo world (for now): a lit, textured, depth-tested yard of a few objects.
+
+Later issues grow it into the full world (mirror, shadows, terrain, water, characters).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from engine import d3dx
+from engine.drawlist import Camera, DrawList, Instance, Light, Material
+from engine.scenes import primitives, textures
+
+
+def build() -> DrawList:
+    meshes = [primitives.grid("ground", size=12.0, tiles=6), primitives.box("crate"),
+              primitives.sphere("ball", radius=0.6), primitives.box("pillar", size=(0.5, 2.5, 0.5))]
+    checker = textures.checker("ground-checker", size=64, cells=2)
+    bricks = textures.bricks("bricks", size=64)
+    materials = [
+        Material("ground", diffuse=(0.9, 0.9, 0.9, 1.0), texture=checker),
+        Material("crate", diffuse=(1.0, 1.0, 1.0, 1.0), texture=bricks),
+        Material("ball", diffuse=(0.15, 0.35, 0.9, 1.0), specular=(0.8, 0.8, 0.8), power=40.0),
+        Material("pillar", diffuse=(0.85, 0.75, 0.3, 1.0), specular=(0.3, 0.3, 0.3), power=12.0),
+    ]
+    instances = [
+        Instance(0, 0),
+        Instance(1, 1, d3dx.translation(-1.2, 0.5, 0.5)),
+        Instance(2, 2, d3dx.translation(1.0, 0.6, -0.2)),
+        Instance(3, 3, d3dx.translation(0.2, 1.25, 2.2)),
+        Instance(3, 3, d3dx.translation(-2.6, 1.25, 2.6)),
+    ]
+    camera = Camera(eye=(3.5, 3.0, -5.5), at=(0.0, 0.6, 0.5), fovy=np.pi / 4, znear=0.1, zfar=50.0)
+    light = Light(direction=(0.5, -1.0, 0.35), color=(1.0, 0.96, 0.9), ambient=(0.22, 0.24, 0.3))
+    return DrawList(meshes, materials, instances, camera, light, clear_color=(0.35, 0.5, 0.75, 1.0))
+
+
+def animate(scene: DrawList, t: float) -> None:
+    """The crate turns a quarter turn every 2 s; time is injected, never read from a clock."""
+    spin = d3dx.rotation_y(t * np.pi / 4)
+    scene.instances[1].world = d3dx.multiply(spin, d3dx.translation(-1.2, 0.5, 0.5))

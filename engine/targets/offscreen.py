@@ -1,0 +1,76 @@
+"""Offscreen render target with CPU readback (headless capture, tests, docs).
+
+Colour space is explicit: "srgb" targets (rgba8unorm-srgb) take linear shader output and store
+sRGB-encoded bytes, which is what a PNG holds; "linear" targets (rgba8unorm) store the shader's
+values unchanged (data images, exact-value tests).
+"""
+from __future__ import annotations
+
+import numpy as np
+import wgpu
+
+from engine.passes.forward import DEPTH_FORMAT
+
+FORMATS = {"srgb": wgpu.TextureFormat.rgba8unorm_srgb, "linear": wgpu.TextureFormat.rgba8unorm}
+ROW_ALIGN = 256  # WebGPU's bytes_per_row alignment for texture-to-buffer copies
+
+
+def padded_row_bytes(width: int, bytes_per_pixel: int = 4) -> int:
+    row = width * bytes_per_pixel
+    return (row + ROW_ALIGN - 1) // ROW_ALIGN * ROW_ALIGN
+
+
+class OffscreenTarget:
+    def __init__(self, ctx, width: int, height: int, color_space: str = "srgb",
+                 depth_format: str = DEPTH_FORMAT):
+        if width <= 0 or height <= 0:
+            raise ValueError(f"offscreen target size must be positive, got {width}x{height}")
+        if color_space not in FORMATS:
+            raise ValueError(f"color_space must be one of {sorted(FORMATS)}, got {color_space!r}")
+        self.ctx = ctx
+        self.width, self.height = width, height
+        self.color_space = color_space
+        self.format = FORMATS[color_space]
+        self.depth_format = depth_format
+        self._build(ctx.device)
+        ctx.on_rebuild(self)
+
+    def rebuild(self, ctx) -> None:
+        self._build(ctx.device)
+
+    def _build(self, device) -> None:
+        size = (self.width, self.height, 1)
+        self.color = device.create_texture(
+            label="offscreen-color", size=size, format=self.format,
+            usage=(wgpu.TextureUsage.RENDER_ATTACHMENT | wgpu.TextureUsage.COPY_SRC
+                   | wgpu.TextureUsage.COPY_DST | wgpu.TextureUsage.TEXTURE_BINDING))
+        self.depth = device.create_texture(
+            label="offscreen-depth", size=size, format=self.depth_format,
+            usage=wgpu.TextureUsage.RENDER_ATTACHMENT)
+        self.color_view = self.color.create_view()
+        self.depth_view = self.depth.create_view()
+        self._row = padded_row_bytes(self.width)
+        self._readback = device.create_buffer(
+            label="readback", size=self._row * self.height,
+            usage=wgpu.BufferUsage.COPY_DST | wgpu.BufferUsage.MAP_READ)
+
+    @property
+    def aspect(self) -> float:
+        return self.width / self.height
+
+    def read(self) -> np.ndarray:
+        """(H, W, 4) uint8 copy of the colour texture; waits for the GPU."""
+        device = self.ctx.device
+        enc = device.create_command_encoder(label="readback")
+        enc.copy_texture_to_buffer(
+            {"texture": self.color},
+            {"buffer": self._readback, "offset": 0, "bytes_per_row": self._row, "rows_per_image": self.height},
+            (self.width, self.height, 1))
+        self.ctx.queue.submit([enc.finish()])
+        self._readback.map_sync(wgpu.MapMode.READ)
+        try:
+            raw = np.frombuffer(self._readback.read_mapped(copy=False), np.uint8)
+            img = raw.reshape(self.height, self._row)[:, : self.width * 4].reshape(self.height, self.width, 4).copy()
+        finally:
+            self._readback.unmap()
+        return img

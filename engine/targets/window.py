@@ -1,0 +1,80 @@
+"""A glfw window as a render target (one surface per window on the shared device)."""
+from __future__ import annotations
+
+import logging
+import os
+
+import wgpu
+
+from engine.errors import SetupError
+from engine.passes.forward import DEPTH_FORMAT
+
+log = logging.getLogger("xframe.window")
+
+
+def _init_glfw():
+    import glfw
+
+    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        raise SetupError("no display: set DISPLAY (e.g. run under `xvfb-run`), or use `xframe capture`")
+    if not glfw.init():
+        raise SetupError(f"glfw could not open the display {os.environ.get('DISPLAY', '')!r}")
+    return glfw
+
+
+class WindowTarget:
+    def __init__(self, ctx, title: str = "xframe", width: int = 1280, height: int = 720):
+        from wgpu.utils.glfw_present_info import get_glfw_present_info
+
+        glfw = self.glfw = _init_glfw()
+        glfw.window_hint(glfw.CLIENT_API, glfw.NO_API)
+        glfw.window_hint(glfw.RESIZABLE, True)
+        self.window = glfw.create_window(width, height, title, None, None)
+        if not self.window:
+            raise SetupError("glfw could not create a window")
+        self.ctx = ctx
+        self.canvas = wgpu.gpu.get_canvas_context(get_glfw_present_info(self.window))
+        self.depth_format = DEPTH_FORMAT
+        self._size = (0, 0)
+        self._depth = None
+        self._configure(ctx.device)
+        ctx.on_rebuild(self)
+
+    def _configure(self, device) -> None:
+        preferred = self.canvas.get_preferred_format(self.ctx.adapter)
+        # render linear, store sRGB: the srgb view of the preferred 8-bit format
+        self.format = preferred if preferred.endswith("-srgb") else f"{preferred}-srgb"
+        self.canvas.configure(device=device, format=preferred, view_formats=[self.format],
+                              alpha_mode="opaque")
+        self._size = (0, 0)
+
+    def rebuild(self, ctx) -> None:
+        self._configure(ctx.device)
+
+    @property
+    def should_close(self) -> bool:
+        return bool(self.glfw.window_should_close(self.window))
+
+    def framebuffer_size(self) -> tuple[int, int]:
+        return tuple(self.glfw.get_framebuffer_size(self.window))
+
+    def acquire(self):
+        """(colour view, depth view, w, h) for this frame, or None while minimised (0x0)."""
+        w, h = self.framebuffer_size()
+        if w == 0 or h == 0:
+            return None
+        if (w, h) != self._size:
+            self.canvas.set_physical_size(w, h)
+            self._depth = self.ctx.device.create_texture(
+                label="window-depth", size=(w, h, 1), format=self.depth_format,
+                usage=wgpu.TextureUsage.RENDER_ATTACHMENT)
+            self._depth_view = self._depth.create_view()
+            self._size = (w, h)
+        tex = self.canvas.get_current_texture()
+        return tex.create_view(format=self.format), self._depth_view, w, h
+
+    def present(self) -> None:
+        self.canvas.present()
+
+    def close(self) -> None:
+        self.glfw.destroy_window(self.window)
