@@ -432,6 +432,8 @@ def test_shadow_lands_on_plane(p, light_xyz, light_w, v):
     pn = p / np.linalg.norm(p[:3])
     pl = pn @ light
     assume(abs(pl) > 0.1)
+    # a vertex at a point light has no shadow (the whole row collapses to rounding noise)
+    assume(light_w == 0.0 or np.linalg.norm(v - light_xyz) > 0.1)
     s = np.append(v, 1.0) @ d3dx.shadow(light, p).astype(np.float64)
     assert abs(pn @ s) <= TOL * (np.abs(pn) @ np.abs(s)) + 1e-6
     assume(abs(s[3]) > 1e-3 * np.abs(s).max())

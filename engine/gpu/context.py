@@ -88,7 +88,9 @@ def _vulkan_adapters():
         _quiet_wsi()
         # Vulkan only: the GL backend would also find llvmpipe but lacks features we rely on.
         # (Ineffective if another library made the instance first; the filter below still holds.)
-        wgpu.backends.wgpu_native.extras.set_instance_extras(backends=["Vulkan"])
+        from wgpu.backends.wgpu_native.extras import set_instance_extras
+
+        set_instance_extras(backends=["Vulkan"])
         _instance_configured = True
     adapters = [a for a in wgpu.gpu.enumerate_adapters_sync() if a.info.get("backend_type") == "Vulkan"]
     return adapters
