@@ -189,3 +189,21 @@ def get_context() -> GPUContext:
     if _context is None:
         _context = GPUContext()
     return _context
+
+
+def main() -> int:
+    """`python -m engine.gpu.context`: print the adapter and features (setup checks use it)."""
+    import sys
+
+    try:
+        ctx = get_context()
+    except SetupError as exc:
+        print(exc, file=sys.stderr)
+        return 2
+    print(f"adapter: {ctx.describe()}")
+    print(f"features: {', '.join(ctx.features) or 'none'}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -58,9 +58,8 @@ def preprocess(name: str, defines: Mapping[str, object] | None = None, root: Pat
         return _SUBST.sub(rep, text)
 
     def emit(rel: str, stack: tuple[str, ...]):
+        # include-once (like #pragma once) also makes include cycles harmless
         path = root / rel
-        if rel in stack:
-            raise ShaderError(f"{stack[-1]}: include cycle: {' -> '.join(stack + (rel,))}")
         try:
             text = path.read_text(encoding="utf-8")
         except OSError as exc:
@@ -113,8 +112,10 @@ def preprocess(name: str, defines: Mapping[str, object] | None = None, root: Pat
 def compile_error_message(src: ShaderSource, message: str) -> str:
     """Turn naga's 'wgsl:L:C' positions into the .wgsl file and line they came from."""
     m = _NAGA_POS.search(message)
-    summary = next((ln.strip() for ln in message.splitlines() if "error" in ln.lower() and ln.strip()
-                    and not ln.strip().startswith("In ")), message.strip().splitlines()[0])
+    # naga's own sentence ("Shader '' parsing error: no definition ...") beats wgpu's headings
+    lines = [ln.strip() for ln in message.splitlines() if ln.strip()]
+    summary = next((ln for ln in lines if "error:" in ln.lower()), lines[0] if lines else message)
+    summary = re.sub(r"^Shader '[^']*' ", "", summary)
     if m:
         return f"{src.where(int(m.group(1)))}:{m.group(2)}: {summary}"
     return f"{src.name}: {summary}"

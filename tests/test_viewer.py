@@ -1,0 +1,40 @@
+"""The desktop viewer opens a real window (Xvfb on CI), renders frames and exits cleanly."""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import pytest
+
+from engine.render import SceneRenderer
+
+needs_display = pytest.mark.skipif(not os.environ.get("DISPLAY") and not os.environ.get("CI"),
+                                   reason="no display (make test runs under xvfb-run)")
+
+
+@pytest.mark.window
+@needs_display
+def test_viewer_renders_frames_in_a_window(gpu):
+    exe = sys.executable.replace("python", "xframe")
+    r = subprocess.run([exe, "view", "demo", "--size", "320x180", "--frames", "5"],
+                       capture_output=True, text=True, timeout=120, check=False)
+    assert r.returncode == 0, r.stderr
+
+
+def test_viewer_without_display_says_so(monkeypatch, capsys):
+    from xframe_apps.cli import main
+
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    assert main(["view", "demo", "--frames", "1"]) == 2
+    assert "no display" in capsys.readouterr().err
+
+
+def test_zero_sized_output_skips_the_frame(gpu):
+    from engine.scenes import demo
+
+    # a minimised window reports 0x0: nothing is encoded, nothing fails
+    r = SceneRenderer(gpu, demo.build(), "rgba8unorm-srgb", "depth24plus-stencil8")
+    r.render(None, None, 0, 0)
+    r.render(None, None, 640, 0)
