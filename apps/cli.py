@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import logging
 import sys
 
 from engine.errors import InputError, SetupError
@@ -31,6 +32,7 @@ class _Parser(argparse.ArgumentParser):
 
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     parser = _Parser(prog="xframe", description="Direct3D 9 techniques on wgpu, from .x files")
+    parser.add_argument("-q", "--quiet", action="store_true", help="only warnings and errors on stderr")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     for name, module in COMMANDS.items():
@@ -43,12 +45,24 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     return parser
 
 
+def _setup_logging(quiet: bool) -> None:
+    # the engine logs the adapter and features once, and degraded features, at INFO
+    log = logging.getLogger("xframe")
+    if not log.handlers:
+        handler = logging.StreamHandler(sys.stderr)
+        handler.setFormatter(logging.Formatter("xframe: %(message)s"))
+        log.addHandler(handler)
+        log.propagate = False
+    log.setLevel(logging.WARNING if quiet else logging.INFO)
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     command = next((a for a in argv if not a.startswith("-")), None)
     try:
         parser = build_parser(command if command in COMMANDS else None)
         args = parser.parse_args(argv)
+        _setup_logging(args.quiet)
         return int(args.run(args) or 0)
     except (UsageError, InputError, SetupError) as exc:
         print(" ".join(str(exc).split()), file=sys.stderr)

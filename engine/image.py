@@ -34,11 +34,21 @@ def write_png(path: Path, pixels: np.ndarray) -> None:
     try:
         with os.fdopen(fd, "wb") as f:
             Image.fromarray(np.ascontiguousarray(pixels)).save(f, format="PNG")
+        os.chmod(tmp, _file_mode(path))  # mkstemp makes 0600; a PNG should be like any new file
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+
+
+def _file_mode(path: Path) -> int:
+    try:
+        return path.stat().st_mode & 0o777  # replacing: keep the old file's permissions
+    except FileNotFoundError:
+        umask = os.umask(0)
+        os.umask(umask)
+        return 0o666 & ~umask
 
 
 def read_png(path: Path) -> np.ndarray:

@@ -84,3 +84,18 @@ def test_console_script_runs(tmp_path):
     r = subprocess.run([exe, "capture", "--out", str(tmp_path / "x.png"), "--size", "0x0"],
                        capture_output=True, text=True, timeout=60, check=False)
     assert r.returncode == 2 and r.stderr.strip().endswith("width and height must be at least 1")
+
+
+def test_new_png_gets_ordinary_permissions(tmp_path):
+    import os
+
+    from engine.image import write_png
+
+    out = tmp_path / "p.png"
+    write_png(out, np.zeros((2, 2, 4), np.uint8))
+    umask = os.umask(0)
+    os.umask(umask)
+    assert out.stat().st_mode & 0o777 == 0o666 & ~umask
+    out.chmod(0o640)
+    write_png(out, np.ones((2, 2, 4), np.uint8))
+    assert out.stat().st_mode & 0o777 == 0o640  # a replaced file keeps its permissions
