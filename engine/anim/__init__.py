@@ -1,0 +1,1 @@
+"""Keyframe tracks, sampling and the animation controller (NumPy only)."""

@@ -1,0 +1,1 @@
+"""Local -> world matrices over a frame hierarchy, and bone palettes (NumPy only)."""

@@ -1,0 +1,1 @@
+"""Skin data: per-vertex influences and the CPU (SOFTWARE) skinning reference."""
