@@ -25,7 +25,7 @@ def run(args: argparse.Namespace) -> int:
     scene, animate = load_scene(args.scene)
     ctx = get_context()
     win = WindowTarget(ctx, f"xframe - {args.scene}", width, height)
-    renderer = SceneRenderer(ctx, scene, win.format, win.depth_format)
+    renderer = SceneRenderer(ctx, scene, win.format)
     glfw = win.glfw
     start, frames = time.perf_counter(), 0
     try:

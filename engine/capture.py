@@ -42,12 +42,12 @@ class Capturer:
         self.spec = spec
         self.scene, self._animate = load_scene(spec.scene)
         self.target = OffscreenTarget(ctx, spec.width, spec.height, spec.color_space)
-        self.renderer = SceneRenderer(ctx, self.scene, self.target.format, self.target.depth_format)
+        self.renderer = SceneRenderer(ctx, self.scene, self.target.format)
 
     def frame(self, t: float) -> np.ndarray:
         self._animate(self.scene, t)
         tg = self.target
-        self.renderer.render(tg.color_view, tg.depth_view, tg.width, tg.height)
+        self.renderer.render(tg.output, tg.width, tg.height)
         return tg.read()
 
     def frames(self, times: Iterable[float]):

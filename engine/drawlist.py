@@ -62,6 +62,7 @@ class Material:
     emissive: tuple[float, float, float] = (0.0, 0.0, 0.0)
     texture: Texture | None = None
     lit: bool = True  # False: colour = diffuse * texture + emissive (no lighting)
+    render_target: str | None = None  # samples this render-graph texture instead of `texture`
 
 
 @dataclass
@@ -97,6 +98,20 @@ class Light:
 
 
 @dataclass
+class RenderView:
+    """A second camera rendered to a texture that materials sample (a monitor screen).
+
+    `size` is absolute pixels, or, with `relative`, a fraction of the output size.
+    """
+
+    name: str
+    camera: Camera
+    size: tuple[float, float] = (256, 256)
+    relative: bool = False
+    clear_color: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.0)
+
+
+@dataclass
 class DrawList:
     meshes: list[MeshData]
     materials: list[Material]
@@ -104,6 +119,7 @@ class DrawList:
     camera: Camera
     light: Light = field(default_factory=Light)
     clear_color: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.0)
+    views: list[RenderView] = field(default_factory=list)
 
     def worlds(self) -> np.ndarray:
         """(N, 4, 4) float32 world matrices, one per instance."""

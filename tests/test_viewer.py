@@ -35,6 +35,6 @@ def test_zero_sized_output_skips_the_frame(gpu):
     from engine.scenes import demo
 
     # a minimised window reports 0x0: nothing is encoded, nothing fails
-    r = SceneRenderer(gpu, demo.build(), "rgba8unorm-srgb", "depth24plus-stencil8")
-    r.render(None, None, 0, 0)
-    r.render(None, None, 640, 0)
+    r = SceneRenderer(gpu, demo.build(), "rgba8unorm-srgb")
+    assert r.render(None, 0, 0) is False
+    assert r.render(None, 640, 0) is False

@@ -128,9 +128,12 @@ class GPUContext:
         self.generation = 0
         self._owners: list[weakref.ref] = []  # rebuilt in registration order
         self.device = self._request_device()
-        from engine.gpu.shaders import ShaderCache  # registered first: owners compile through it
+        # registered first: every other owner rebuilds through these caches
+        from engine.gpu.pipelines import PipelineCache
+        from engine.gpu.shaders import ShaderCache
 
         self.shaders = ShaderCache(self)
+        self.pipelines = PipelineCache(self)
         log.info("adapter: %s; features: %s", self.describe(), ", ".join(self.features) or "none")
 
     def describe(self) -> str:

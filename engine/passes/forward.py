@@ -1,7 +1,9 @@
-"""Forward pass: draws a DrawList lit and textured, with depth test.
+"""Forward pass: draws a DrawList lit and textured, with depth test, from one camera.
 
-Per-object data lives in one storage buffer written once per frame and indexed by the draw's
-first_instance; pipelines, bind groups and buffers are created at load time only.
+SceneGpu holds what every view of the scene shares (meshes, material bind groups, the per-object
+storage buffer written once per frame and indexed by first_instance); ViewUniforms is one
+camera's frame data. Everything is created at load time; a material that samples a render-graph
+texture gets its bind group the first time that texture exists, then keeps it.
 """
 from __future__ import annotations
 
@@ -9,7 +11,7 @@ import numpy as np
 import wgpu
 
 from engine import d3dx
-from engine.drawlist import DrawList
+from engine.drawlist import Camera, DrawList, Material
 from engine.gpu import layouts
 from engine.gpu.upload import WHITE, GpuMesh, create_texture
 
@@ -19,122 +21,177 @@ DEPTH_FORMAT = wgpu.TextureFormat.depth24plus_stencil8
 def normal_matrices(worlds: np.ndarray) -> np.ndarray:
     """Inverse transpose of each world's 3x3, embedded in 4x4 (vectorised over objects)."""
     n = np.zeros_like(worlds)
-    m3 = worlds[:, :3, :3].astype(np.float64)
-    n[:, :3, :3] = np.swapaxes(np.linalg.inv(m3), 1, 2)
+    n[:, :3, :3] = np.swapaxes(np.linalg.inv(worlds[:, :3, :3].astype(np.float64)), 1, 2)
     n[:, 3, 3] = 1.0
     return n
 
 
-class ForwardPass:
-    def __init__(self, ctx, scene: DrawList, color_format: str, depth_format: str = DEPTH_FORMAT,
-                 sample_count: int = 1):
+def material_record(mat: Material) -> np.ndarray:
+    data = np.zeros((), layouts.MATERIAL)
+    data["diffuse"] = mat.diffuse
+    data["specular"] = (*mat.specular, mat.power)
+    data["emissive"] = (*mat.emissive, 1.0 if mat.lit else 0.0)
+    return data
+
+
+FRAME_ENTRIES = [
+    {"binding": layouts.BINDING_FRAME, "visibility": wgpu.ShaderStage.VERTEX | wgpu.ShaderStage.FRAGMENT,
+     "buffer": {"type": "uniform"}},
+    {"binding": layouts.BINDING_OBJECTS, "visibility": wgpu.ShaderStage.VERTEX,
+     "buffer": {"type": "read-only-storage"}},
+]
+MATERIAL_ENTRIES = [
+    {"binding": layouts.BINDING_MATERIAL, "visibility": wgpu.ShaderStage.FRAGMENT, "buffer": {"type": "uniform"}},
+    {"binding": layouts.BINDING_TEXTURE, "visibility": wgpu.ShaderStage.FRAGMENT, "texture": {}},
+    {"binding": layouts.BINDING_SAMPLER, "visibility": wgpu.ShaderStage.FRAGMENT, "sampler": {}},
+]
+
+
+class SceneGpu:
+    """GPU copies of a DrawList's meshes, materials and per-object data."""
+
+    def __init__(self, ctx, scene: DrawList):
         self.ctx = ctx
         self.scene = scene
-        self.color_format = color_format
-        self.depth_format = depth_format
-        self.sample_count = sample_count
-        self._frame = np.zeros((), layouts.FRAME)
         self._objects = np.zeros(max(1, len(scene.instances)), layouts.OBJECT)
-        self._build(ctx.device)
+        self._build(ctx)
         ctx.on_rebuild(self)
 
     def rebuild(self, ctx) -> None:
-        self._build(ctx.device)
+        self._build(ctx)
 
-    # --- load time ------------------------------------------------------------------------------
-    def _build(self, device) -> None:
-        scene = self.scene
+    def _build(self, ctx) -> None:
+        device, scene = ctx.device, self.scene
+        self.frame_layout = ctx.pipelines.bind_group_layout("frame", FRAME_ENTRIES)
+        self.material_layout = ctx.pipelines.bind_group_layout("material", MATERIAL_ENTRIES)
         self.meshes = [GpuMesh(device, m) for m in scene.meshes]
-        self.frame_buffer = device.create_buffer(
-            label="frame", size=layouts.FRAME.itemsize, usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
         self.object_buffer = device.create_buffer(
             label="objects", size=self._objects.nbytes, usage=wgpu.BufferUsage.STORAGE | wgpu.BufferUsage.COPY_DST)
         self.sampler = device.create_sampler(
             label="linear-repeat", address_mode_u="repeat", address_mode_v="repeat",
-            mag_filter="linear", min_filter="linear", mipmap_filter="linear", max_anisotropy=1)
-        frame_layout = device.create_bind_group_layout(label="frame", entries=[
-            {"binding": layouts.BINDING_FRAME, "visibility": wgpu.ShaderStage.VERTEX | wgpu.ShaderStage.FRAGMENT,
-             "buffer": {"type": "uniform"}},
-            {"binding": layouts.BINDING_OBJECTS, "visibility": wgpu.ShaderStage.VERTEX,
-             "buffer": {"type": "read-only-storage"}},
-        ])
-        material_layout = device.create_bind_group_layout(label="material", entries=[
-            {"binding": layouts.BINDING_MATERIAL, "visibility": wgpu.ShaderStage.FRAGMENT,
-             "buffer": {"type": "uniform"}},
-            {"binding": layouts.BINDING_TEXTURE, "visibility": wgpu.ShaderStage.FRAGMENT, "texture": {}},
-            {"binding": layouts.BINDING_SAMPLER, "visibility": wgpu.ShaderStage.FRAGMENT, "sampler": {}},
-        ])
-        self.frame_group = device.create_bind_group(layout=frame_layout, entries=[
-            {"binding": layouts.BINDING_FRAME, "resource": {"buffer": self.frame_buffer}},
-            {"binding": layouts.BINDING_OBJECTS, "resource": {"buffer": self.object_buffer}},
-        ])
-        white = create_texture(device, WHITE)
-        textures: dict[int, object] = {}
-        self.material_groups = []
+            mag_filter="linear", min_filter="linear", mipmap_filter="linear")
+        self.rt_sampler = device.create_sampler(label="linear-clamp", mag_filter="linear", min_filter="linear")
+        white = create_texture(device, WHITE).create_view()
+        views: dict[int, object] = {}
+        self.material_buffers, self.material_groups = [], []
+        self._rt_bound: dict[int, object] = {}  # material -> render-target view its group uses
         for mat in scene.materials:
-            data = np.zeros((), layouts.MATERIAL)
-            data["diffuse"] = mat.diffuse
-            data["specular"] = (*mat.specular, mat.power)
-            data["emissive"] = (*mat.emissive, 1.0 if mat.lit else 0.0)
-            buf = device.create_buffer_with_data(label=f"material-{mat.name}", data=data.tobytes(),
-                                                 usage=wgpu.BufferUsage.UNIFORM)
-            if mat.texture is None:
-                view = white.create_view()
-            else:
-                key = id(mat.texture)
-                if key not in textures:
-                    textures[key] = create_texture(device, mat.texture)
-                view = textures[key].create_view()
-            self.material_groups.append(device.create_bind_group(layout=material_layout, entries=[
-                {"binding": layouts.BINDING_MATERIAL, "resource": {"buffer": buf}},
-                {"binding": layouts.BINDING_TEXTURE, "resource": view},
-                {"binding": layouts.BINDING_SAMPLER, "resource": self.sampler},
-            ]))
-        module = self.ctx.shaders.get("passes/forward.wgsl")
-        self.pipeline = device.create_render_pipeline(
-            label="forward",
-            layout=device.create_pipeline_layout(bind_group_layouts=[frame_layout, material_layout]),
-            vertex={"module": module, "entry_point": "vs_main", "buffers": [layouts.VERTEX_LAYOUT]},
-            primitive={"topology": "triangle-list", "front_face": "cw", "cull_mode": "back"},
-            depth_stencil={"format": self.depth_format, "depth_write_enabled": True, "depth_compare": "less"},
-            multisample={"count": self.sample_count},
-            fragment={"module": module, "entry_point": "fs_main", "targets": [{"format": self.color_format}]},
-        )
-        # draws sorted by material then mesh: fewer bind group and buffer switches
-        self.order = sorted(range(len(scene.instances)),
-                            key=lambda i: (scene.instances[i].material, scene.instances[i].mesh))
+            buf = device.create_buffer_with_data(label=f"material-{mat.name}", data=material_record(mat).tobytes(),
+                                                 usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
+            self.material_buffers.append(buf)
+            if mat.texture is not None and id(mat.texture) not in views:
+                views[id(mat.texture)] = create_texture(device, mat.texture).create_view()
+            view = views[id(mat.texture)] if mat.texture is not None else white
+            self.material_groups.append(None if mat.render_target else self._material_group(buf, view, self.sampler))
 
-    # --- per frame ------------------------------------------------------------------------------
-    def update(self, aspect: float) -> None:
-        scene, queue = self.scene, self.ctx.queue
-        cam = scene.camera
-        view = cam.view()
-        f = self._frame
-        f["view_proj"] = d3dx.multiply(view, cam.projection(aspect))
-        f["view"] = view
-        f["camera_pos"] = (*cam.eye, 1.0)
-        d = np.asarray(scene.light.direction, np.float32)
-        f["light_dir"] = (*(d / np.linalg.norm(d)), 0.0)
-        f["light_color"] = (*scene.light.color, 1.0)
-        f["ambient"] = (*scene.light.ambient, 1.0)
-        queue.write_buffer(self.frame_buffer, 0, f.tobytes())
-        if scene.instances:
-            worlds = scene.worlds()
+    def _material_group(self, buf, view, sampler):
+        return self.ctx.device.create_bind_group(layout=self.material_layout, entries=[
+            {"binding": layouts.BINDING_MATERIAL, "resource": {"buffer": buf}},
+            {"binding": layouts.BINDING_TEXTURE, "resource": view},
+            {"binding": layouts.BINDING_SAMPLER, "resource": sampler},
+        ])
+
+    def bind_render_targets(self, lookup) -> None:
+        """(Re)make bind groups of materials that sample graph textures whose view changed."""
+        for i, mat in enumerate(self.scene.materials):
+            if mat.render_target:
+                view = lookup(mat.render_target).view
+                if self._rt_bound.get(i) is not view:
+                    self.material_groups[i] = self._material_group(self.material_buffers[i], view, self.rt_sampler)
+                    self._rt_bound[i] = view
+
+    def update_material(self, index: int) -> None:
+        """Push an edited material's colours (the run-time material editor)."""
+        self.ctx.queue.write_buffer(self.material_buffers[index], 0,
+                                    material_record(self.scene.materials[index]).tobytes())
+
+    def upload_objects(self) -> None:
+        if self.scene.instances:
+            worlds = self.scene.worlds()
             self._objects["world"] = worlds
             self._objects["normal_matrix"] = normal_matrices(worlds)
-            queue.write_buffer(self.object_buffer, 0, self._objects.tobytes())
+            self.ctx.queue.write_buffer(self.object_buffer, 0, self._objects.tobytes())
 
-    def draw(self, rpass) -> None:
-        rpass.set_pipeline(self.pipeline)
-        rpass.set_bind_group(0, self.frame_group)
-        instances = self.scene.instances
+
+class ViewUniforms:
+    """One camera's frame uniforms and the group-0 bind group that pairs them with the objects."""
+
+    def __init__(self, scene_gpu: SceneGpu, label: str = "main"):
+        self.scene_gpu = scene_gpu
+        self.label = label
+        self._frame = np.zeros((), layouts.FRAME)
+        self._build(scene_gpu.ctx)
+        scene_gpu.ctx.on_rebuild(self)
+
+    def rebuild(self, ctx) -> None:
+        self._build(ctx)
+
+    def _build(self, ctx) -> None:
+        sg = self.scene_gpu
+        self.buffer = ctx.device.create_buffer(label=f"frame-{self.label}", size=layouts.FRAME.itemsize,
+                                               usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
+        self.group = ctx.device.create_bind_group(layout=sg.frame_layout, entries=[
+            {"binding": layouts.BINDING_FRAME, "resource": {"buffer": self.buffer}},
+            {"binding": layouts.BINDING_OBJECTS, "resource": {"buffer": sg.object_buffer}},
+        ])
+
+    def update(self, camera: Camera, aspect: float) -> None:
+        light = self.scene_gpu.scene.light
+        view = camera.view()
+        f = self._frame
+        f["view_proj"] = d3dx.multiply(view, camera.projection(aspect))
+        f["view"] = view
+        f["camera_pos"] = (*camera.eye, 1.0)
+        d = np.asarray(light.direction, np.float32)
+        f["light_dir"] = (*(d / np.linalg.norm(d)), 0.0)
+        f["light_color"] = (*light.color, 1.0)
+        f["ambient"] = (*light.ambient, 1.0)
+        self.scene_gpu.ctx.queue.write_buffer(self.buffer, 0, f.tobytes())
+
+
+class ForwardPass:
+    """Pipeline + draw loop; draws sorted by material then mesh at load time."""
+
+    def __init__(self, scene_gpu: SceneGpu, color_format: str, depth_format: str = DEPTH_FORMAT,
+                 sample_count: int = 1, skip_render_target: str | None = None):
+        self.sg = scene_gpu
+        self.color_format, self.depth_format, self.sample_count = color_format, depth_format, sample_count
+        scene = scene_gpu.scene
+        # a view rendered into `skip_render_target` must not draw what samples it (feedback)
+        keep = [i for i, inst in enumerate(scene.instances)
+                if skip_render_target is None or scene.materials[inst.material].render_target != skip_render_target]
+        self.order = sorted(keep, key=lambda i: (scene.instances[i].material, scene.instances[i].mesh))
+
+    def pipeline(self):
+        key = ("forward", self.color_format, self.depth_format, self.sample_count)
+        ctx = self.sg.ctx
+
+        def make(device):
+            module = ctx.shaders.get("passes/forward.wgsl")
+            return device.create_render_pipeline(
+                label="forward",
+                layout=device.create_pipeline_layout(bind_group_layouts=[self.sg.frame_layout, self.sg.material_layout]),
+                vertex={"module": module, "entry_point": "vs_main", "buffers": [layouts.VERTEX_LAYOUT]},
+                primitive={"topology": "triangle-list", "front_face": "cw", "cull_mode": "back"},
+                depth_stencil={"format": self.depth_format, "depth_write_enabled": True, "depth_compare": "less"},
+                multisample={"count": self.sample_count},
+                fragment={"module": module, "entry_point": "fs_main", "targets": [{"format": self.color_format}]},
+            )
+
+        return ctx.pipelines.render_pipeline(key, make)
+
+    def draw(self, rpass, view: ViewUniforms) -> None:
+        sg = self.sg
+        rpass.set_pipeline(self.pipeline())
+        rpass.set_bind_group(0, view.group)
+        instances = sg.scene.instances
         bound_mat = bound_mesh = None
         for i in self.order:
             inst = instances[i]
             if inst.material != bound_mat:
-                rpass.set_bind_group(1, self.material_groups[inst.material])
+                rpass.set_bind_group(1, sg.material_groups[inst.material])
                 bound_mat = inst.material
-            mesh = self.meshes[inst.mesh]
+            mesh = sg.meshes[inst.mesh]
             if inst.mesh != bound_mesh:
                 rpass.set_vertex_buffer(0, mesh.vertex_buffer)
                 rpass.set_index_buffer(mesh.index_buffer, wgpu.IndexFormat.uint32)

@@ -3,7 +3,11 @@ from __future__ import annotations
 
 import importlib
 
-BUILTIN = {"demo": "engine.scenes.demo", "conventions": "engine.scenes.conventions"}
+BUILTIN = {
+    "demo": "engine.scenes.demo",
+    "conventions": "engine.scenes.conventions",
+    "monitor": "engine.scenes.monitor",
+}
 
 
 def get(name: str):

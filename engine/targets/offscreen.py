@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import wgpu
 
-from engine.passes.forward import DEPTH_FORMAT
+from engine.gpu.executor import GpuTexture
 
 FORMATS = {"srgb": wgpu.TextureFormat.rgba8unorm_srgb, "linear": wgpu.TextureFormat.rgba8unorm}
 ROW_ALIGN = 256  # WebGPU's bytes_per_row alignment for texture-to-buffer copies
@@ -21,8 +21,7 @@ def padded_row_bytes(width: int, bytes_per_pixel: int = 4) -> int:
 
 
 class OffscreenTarget:
-    def __init__(self, ctx, width: int, height: int, color_space: str = "srgb",
-                 depth_format: str = DEPTH_FORMAT):
+    def __init__(self, ctx, width: int, height: int, color_space: str = "srgb"):
         if width <= 0 or height <= 0:
             raise ValueError(f"offscreen target size must be positive, got {width}x{height}")
         if color_space not in FORMATS:
@@ -31,7 +30,6 @@ class OffscreenTarget:
         self.width, self.height = width, height
         self.color_space = color_space
         self.format = FORMATS[color_space]
-        self.depth_format = depth_format
         self._build(ctx.device)
         ctx.on_rebuild(self)
 
@@ -44,11 +42,8 @@ class OffscreenTarget:
             label="offscreen-color", size=size, format=self.format,
             usage=(wgpu.TextureUsage.RENDER_ATTACHMENT | wgpu.TextureUsage.COPY_SRC
                    | wgpu.TextureUsage.COPY_DST | wgpu.TextureUsage.TEXTURE_BINDING))
-        self.depth = device.create_texture(
-            label="offscreen-depth", size=size, format=self.depth_format,
-            usage=wgpu.TextureUsage.RENDER_ATTACHMENT)
         self.color_view = self.color.create_view()
-        self.depth_view = self.depth.create_view()
+        self.output = GpuTexture(self.color, self.color_view)  # what the render graph imports
         self._row = padded_row_bytes(self.width)
         self._readback = device.create_buffer(
             label="readback", size=self._row * self.height,

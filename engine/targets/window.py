@@ -7,7 +7,7 @@ import os
 import wgpu
 
 from engine.errors import SetupError
-from engine.passes.forward import DEPTH_FORMAT
+from engine.gpu.executor import GpuTexture
 
 log = logging.getLogger("xframe.window")
 
@@ -34,9 +34,7 @@ class WindowTarget:
             raise SetupError("glfw could not create a window")
         self.ctx = ctx
         self.canvas = wgpu.gpu.get_canvas_context(get_glfw_present_info(self.window))
-        self.depth_format = DEPTH_FORMAT
         self._size = (0, 0)
-        self._depth = None
         self._configure(ctx.device)
         ctx.on_rebuild(self)
 
@@ -59,19 +57,15 @@ class WindowTarget:
         return tuple(self.glfw.get_framebuffer_size(self.window))
 
     def acquire(self):
-        """(colour view, depth view, w, h) for this frame, or None while minimised (0x0)."""
+        """(output texture, w, h) for this frame, or None while minimised (0x0)."""
         w, h = self.framebuffer_size()
         if w == 0 or h == 0:
             return None
         if (w, h) != self._size:
             self.canvas.set_physical_size(w, h)
-            self._depth = self.ctx.device.create_texture(
-                label="window-depth", size=(w, h, 1), format=self.depth_format,
-                usage=wgpu.TextureUsage.RENDER_ATTACHMENT)
-            self._depth_view = self._depth.create_view()
             self._size = (w, h)
         tex = self.canvas.get_current_texture()
-        return tex.create_view(format=self.format), self._depth_view, w, h
+        return GpuTexture(tex, tex.create_view(format=self.format)), w, h
 
     def present(self) -> None:
         self.canvas.present()

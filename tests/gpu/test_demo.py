@@ -50,7 +50,7 @@ def _render(gpu, scene):
     from engine.targets.offscreen import OffscreenTarget
 
     tgt = OffscreenTarget(gpu, W, H)
-    SceneRenderer(gpu, scene, tgt.format, tgt.depth_format).render(tgt.color_view, tgt.depth_view, W, H)
+    SceneRenderer(gpu, scene, tgt.format).render(tgt.output, W, H)
     return tgt.read()
 
 
