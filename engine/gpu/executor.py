@@ -10,8 +10,8 @@ from dataclasses import dataclass
 
 import wgpu
 
-from engine.graph import PhysicalBuffer, PhysicalTexture, RenderGraph, TransientPool
 from engine.gpu.timing import PassTimer
+from engine.graph import PhysicalBuffer, PhysicalTexture, RenderGraph, TransientPool
 
 
 @dataclass(frozen=True)
@@ -55,7 +55,7 @@ class WgpuAllocator:
 class PassContext:
     """What a pass's execute callback gets: encoders, the plan entry and resource look-ups."""
 
-    __slots__ = ("runner", "encoder", "rpass", "cpass", "plan")
+    __slots__ = ("cpass", "encoder", "plan", "rpass", "runner")
 
     def __init__(self, runner):
         self.runner = runner

@@ -4,7 +4,7 @@ Bind group layouts are cached the same way, so two passes that describe the same
 """
 from __future__ import annotations
 
-from typing import Callable, Hashable
+from collections.abc import Callable, Hashable
 
 
 class PipelineCache:

@@ -22,7 +22,7 @@ def _promise_done(device, promise) -> bool:
 
 
 class _Slot:
-    __slots__ = ("resolve", "readback", "promise", "names")
+    __slots__ = ("names", "promise", "readback", "resolve")
 
     def __init__(self, device, nbytes):
         self.resolve = device.create_buffer(label="timestamps-resolve", size=nbytes,
