@@ -40,6 +40,10 @@ def add_parser(sub) -> None:
     p.add_argument("--time", type=float, default=0.0, help="scene time in seconds of the first frame")
     p.add_argument("--frames", type=int, default=1, help="number of frames (default 1)")
     p.add_argument("--fps", type=float, default=30.0, help="frames per second of a sequence (default 30)")
+    p.add_argument("--timings", action="store_true",
+                   help="print per-pass CPU and GPU times of the last frame (a first frame includes "
+                        "pipeline creation)")
+    p.add_argument("--plan", help="also write the compiled render-graph plan (.dot or .mmd)")
     p.set_defaults(run=run)
 
 
@@ -57,6 +61,8 @@ def run(args: argparse.Namespace) -> int:
     load_scene(args.scene)  # bad scene names fail before any GPU work
     paths = frame_paths(Path(args.out), args.frames)
     check_writable(paths[0])
+    if args.plan:
+        check_writable(Path(args.plan))
 
     from engine.gpu.context import get_context
 
@@ -64,6 +70,16 @@ def run(args: argparse.Namespace) -> int:
     for i, path in enumerate(paths):
         write_png(path, cap.frame(args.time + i / args.fps))
     print(paths[0] if len(paths) == 1 else f"{paths[0]} .. {paths[-1]} ({len(paths)} frames)")
+    if args.plan:
+        from engine.graph import to_dot, to_mermaid
+
+        plan = cap.renderer.runner.plan_for((width, height))
+        text = to_dot(plan) if args.plan.endswith(".dot") else to_mermaid(plan)
+        Path(args.plan).write_text(text + "\n", encoding="utf-8")
+    if args.timings:
+        timer = cap.renderer.timer
+        timer.wait_all()
+        print(timer.table())
     return 0
 
 

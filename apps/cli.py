@@ -13,11 +13,12 @@ import sys
 from engine.errors import InputError, SetupError
 
 # sub-command -> module under xframe_apps; imported lazily so `xframe info` never loads wgpu.
-# `walk` and `bench` join when they exist (issues 4 and later); until then they are absent.
+# `walk` joins when it exists; until then it is absent.
 COMMANDS = {
     "view": "viewer",
     "capture": "capture",
     "info": "info",
+    "bench": "bench",
 }
 
 

@@ -65,11 +65,10 @@ class Material:
     render_target: str | None = None  # samples this render-graph texture instead of `texture`
 
 
-@dataclass
+@dataclass(frozen=True)
 class Instance:
     mesh: int  # index into DrawList.meshes
     material: int  # index into DrawList.materials
-    world: np.ndarray = field(default_factory=d3dx.identity)
 
 
 @dataclass
@@ -113,16 +112,26 @@ class RenderView:
 
 @dataclass
 class DrawList:
+    """Instance i draws meshes[instances[i].mesh] with materials[instances[i].material] placed by
+    worlds[i]: one (N, 4, 4) array, so a frame updates and uploads every matrix at once."""
+
     meshes: list[MeshData]
     materials: list[Material]
     instances: list[Instance]
+    worlds: np.ndarray  # (N, 4, 4) float32
     camera: Camera
     light: Light = field(default_factory=Light)
     clear_color: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.0)
     views: list[RenderView] = field(default_factory=list)
 
-    def worlds(self) -> np.ndarray:
-        """(N, 4, 4) float32 world matrices, one per instance."""
-        if not self.instances:
-            return np.zeros((0, 4, 4), np.float32)
-        return np.stack([np.asarray(i.world, np.float32) for i in self.instances])
+    def __post_init__(self):
+        self.worlds = np.ascontiguousarray(np.asarray(self.worlds, np.float32).reshape(-1, 4, 4))
+        if len(self.worlds) != len(self.instances):
+            raise ValueError(f"{len(self.instances)} instances but {len(self.worlds)} world matrices")
+
+    @classmethod
+    def place(cls, meshes, materials, placed, camera, **kw) -> DrawList:
+        """Build from (mesh, material, world) triples; world None means identity."""
+        instances = [Instance(m, mt) for m, mt, _ in placed]
+        worlds = [d3dx.identity() if w is None else w for _, _, w in placed]
+        return cls(meshes, materials, instances, np.array(worlds, np.float32).reshape(-1, 4, 4), camera, **kw)

@@ -44,3 +44,15 @@ VERTEX_LAYOUT = {"array_stride": VERTEX_STRIDE, "step_mode": "vertex", "attribut
 
 # WGSL struct name -> dtype, for the layout test
 WGSL_STRUCTS = {"Frame": FRAME, "Object": OBJECT, "Material": MATERIAL}
+
+# group 2: render-state uniforms (engine.renderstate.uniform_values); mirrored by
+# shaders/common/renderparams.wgsl, whose @group/@binding tests/renderstate checks against these
+RENDER_PARAMS = np.dtype([
+    ("fog_color", f4, 4),  # linear rgba, decoded from D3DRS_FOGCOLOR
+    ("fog_start", f4),
+    ("fog_end", f4),
+    ("fog_density", f4),
+    ("alpha_ref", f4),  # D3DRS_ALPHAREF / 255
+])
+GROUP_RENDER, BINDING_RENDER_PARAMS = 2, 0
+WGSL_STRUCTS["RenderParams"] = RENDER_PARAMS

@@ -8,6 +8,7 @@ Without the timestamp-query feature, `available` is False and every GPU time is 
 from __future__ import annotations
 
 import time
+from collections import deque
 
 import numpy as np
 import wgpu
@@ -40,6 +41,7 @@ class PassTimer:
         self.available = ctx.caps.timestamps
         self.gpu_ms: dict[str, float | None] = {}  # latest completed frame
         self.cpu_ms: dict[str, float] = {}  # latest frame's encoding time per pass
+        self.totals: deque[float] = deque(maxlen=1024)  # GPU ms per completed frame (bench medians)
         self.dropped = 0
         self.frames_timed = 0
         self._build(ctx.device)
@@ -105,7 +107,10 @@ class PassTimer:
     def after_submit(self) -> None:
         slot, self._active = self._active, None
         if slot is not None and slot.names:
-            slot.promise = slot.readback.map_async("READ", 0, 16 * len(slot.names))
+            # "READ" makes wgpu-py 0.32 submit an empty command buffer first (a workaround for
+            # wgpu-native#305), which waits for the frame on lavapipe: 23 ms per frame at 1000
+            # draws. The resolve copy is already in this frame's submission, so no sync is needed.
+            slot.promise = slot.readback.map_async("READ_NOSYNC", 0, 16 * len(slot.names))
 
     # --- results --------------------------------------------------------------------------------
     def collect(self) -> None:
@@ -122,6 +127,8 @@ class PassTimer:
             # timestamps are nanoseconds in WebGPU; a reversed pair (clock domain change) is unusable
             self.gpu_ms = {n: (float(e - b) / 1e6 if e >= b else None)
                            for n, b, e in zip(slot.names, begin, end)}
+            if all(v is not None for v in self.gpu_ms.values()):
+                self.totals.append(sum(self.gpu_ms.values()))
             self.frames_timed += 1
 
     def wait_all(self, timeout_s: float = 5.0) -> None:

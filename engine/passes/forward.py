@@ -18,10 +18,21 @@ from engine.gpu.upload import WHITE, GpuMesh, create_texture
 DEPTH_FORMAT = wgpu.TextureFormat.depth24plus_stencil8
 
 
-def normal_matrices(worlds: np.ndarray) -> np.ndarray:
-    """Inverse transpose of each world's 3x3, embedded in 4x4 (vectorised over objects)."""
-    n = np.zeros_like(worlds)
-    n[:, :3, :3] = np.swapaxes(np.linalg.inv(worlds[:, :3, :3].astype(np.float64)), 1, 2)
+def normal_matrices(worlds: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+    """Normal matrices for row vectors, n' = n · N with N = (M^-1)^T of each world's 3x3.
+
+    Computed as the cofactor matrix times sign(det): equal to (M^-1)^T up to a positive
+    scale, which the shader's normalize() removes; cheaper than inverting and finite even for
+    a degenerate (zero-scale) matrix.
+    """
+    m = worlds[:, :3, :3]
+    r0, r1, r2 = m[:, 0], m[:, 1], m[:, 2]
+    n = np.zeros_like(worlds) if out is None else out
+    n[:, 0, :3] = np.cross(r1, r2)
+    n[:, 1, :3] = np.cross(r2, r0)
+    n[:, 2, :3] = np.cross(r0, r1)
+    det = np.einsum("ij,ij->i", r0, n[:, 0, :3])
+    n[:, :3, :3] *= np.where(det < 0, -1.0, 1.0).astype(n.dtype)[:, None, None]
     n[:, 3, 3] = 1.0
     return n
 
@@ -53,7 +64,9 @@ class SceneGpu:
     def __init__(self, ctx, scene: DrawList):
         self.ctx = ctx
         self.scene = scene
-        self._objects = np.zeros(max(1, len(scene.instances)), layouts.OBJECT)
+        # layouts.OBJECT as a plain (N, 2, 4, 4) array: world, normal matrix; no record copies
+        assert layouts.OBJECT.itemsize == 2 * 64
+        self._objects = np.zeros((max(1, len(scene.instances)), 2, 4, 4), np.float32)
         self._build(ctx)
         ctx.on_rebuild(self)
 
@@ -106,11 +119,12 @@ class SceneGpu:
                                     material_record(self.scene.materials[index]).tobytes())
 
     def upload_objects(self) -> None:
-        if self.scene.instances:
-            worlds = self.scene.worlds()
-            self._objects["world"] = worlds
-            self._objects["normal_matrix"] = normal_matrices(worlds)
-            self.ctx.queue.write_buffer(self.object_buffer, 0, self._objects.tobytes())
+        n = len(self.scene.instances)
+        if n:
+            obj = self._objects
+            obj[:n, 0] = self.scene.worlds
+            normal_matrices(self.scene.worlds, obj[:n, 1])
+            self.ctx.queue.write_buffer(self.object_buffer, 0, obj)
 
 
 class ViewUniforms:
@@ -150,7 +164,7 @@ class ViewUniforms:
 
 
 class ForwardPass:
-    """Pipeline + draw loop; draws sorted by material then mesh at load time."""
+    """Pipeline + draw loop; draws sorted by material then mesh at load time, kept in a bundle."""
 
     def __init__(self, scene_gpu: SceneGpu, color_format: str, depth_format: str = DEPTH_FORMAT,
                  sample_count: int = 1, skip_render_target: str | None = None):
@@ -161,6 +175,22 @@ class ForwardPass:
         keep = [i for i, inst in enumerate(scene.instances)
                 if skip_render_target is None or scene.materials[inst.material].render_target != skip_render_target]
         self.order = sorted(keep, key=lambda i: (scene.instances[i].material, scene.instances[i].mesh))
+        # the draw loop as flat commands: (material to bind or -1, mesh to bind or -1, first_instance)
+        cmds, mat, mesh = [], None, None
+        for i in self.order:
+            inst = scene.instances[i]
+            cmds.append((inst.material if inst.material != mat else -1,
+                         inst.mesh if inst.mesh != mesh else -1, i))
+            mat, mesh = inst.material, inst.mesh
+        self._cmds = cmds
+        # per view: (material group ids, frame group, bundle); the draws of a static draw list
+        # are recorded once, so a frame's encoding cost does not grow with the object count
+        self._bundles: dict[int, tuple] = {}
+        self.bundles_recorded = 0
+        scene_gpu.ctx.on_rebuild(self)
+
+    def rebuild(self, ctx) -> None:
+        self._bundles.clear()
 
     def pipeline(self):
         key = ("forward", self.color_format, self.depth_format, self.sample_count)
@@ -181,20 +211,36 @@ class ForwardPass:
         return ctx.pipelines.render_pipeline(key, make)
 
     def draw(self, rpass, view: ViewUniforms) -> None:
+        """Replay this view's render bundle (recorded once; again only if a bind group changed)."""
+        groups = tuple(id(g) for g in self.sg.material_groups)
+        cached = self._bundles.get(id(view))
+        if cached is None or cached[0] != groups or cached[1] is not view.group:
+            cached = (groups, view.group, self._record(view))
+            self._bundles[id(view)] = cached
+            self.bundles_recorded += 1
+        rpass.execute_bundles([cached[2]])
+
+    def _record(self, view: ViewUniforms):
+        enc = self.sg.ctx.device.create_render_bundle_encoder(
+            label="forward", color_formats=[self.color_format], depth_stencil_format=self.depth_format,
+            sample_count=self.sample_count)
+        self.encode(enc, view)
+        return enc.finish()
+
+    def encode(self, rpass, view: ViewUniforms) -> None:
+        """The draw loop (into a render pass or a bundle encoder): sorted flat commands."""
         sg = self.sg
         rpass.set_pipeline(self.pipeline())
         rpass.set_bind_group(0, view.group)
-        instances = sg.scene.instances
-        bound_mat = bound_mesh = None
-        for i in self.order:
-            inst = instances[i]
-            if inst.material != bound_mat:
-                rpass.set_bind_group(1, sg.material_groups[inst.material])
-                bound_mat = inst.material
-            mesh = sg.meshes[inst.mesh]
-            if inst.mesh != bound_mesh:
-                rpass.set_vertex_buffer(0, mesh.vertex_buffer)
-                rpass.set_index_buffer(mesh.index_buffer, wgpu.IndexFormat.uint32)
-                bound_mesh = inst.mesh
-            if mesh.index_count:
-                rpass.draw_indexed(mesh.index_count, 1, 0, 0, i)
+        groups, meshes = sg.material_groups, sg.meshes
+        count = 0
+        for mat, mesh, first in self._cmds:
+            if mat >= 0:
+                rpass.set_bind_group(1, groups[mat])
+            if mesh >= 0:
+                m = meshes[mesh]
+                rpass.set_vertex_buffer(0, m.vertex_buffer)
+                rpass.set_index_buffer(m.index_buffer, wgpu.IndexFormat.uint32)
+                count = m.index_count
+            if count:
+                rpass.draw_indexed(count, 1, 0, 0, first)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from engine import d3dx
-from engine.drawlist import Camera, DrawList, Instance, Light, Material, MeshData
+from engine.drawlist import Camera, DrawList, Light, Material, MeshData
 from engine.scenes import primitives
 
 SIZE = 256
@@ -49,16 +49,16 @@ def build() -> DrawList:
     order = ["plus_x", "plus_y", "near", "far", "overlap_far", "overlap_near"]
     for key in order:
         color, (x, y, z), s = LAYOUT[key]
-        inst.append(Instance(0, names.index(color), d3dx.multiply(d3dx.scaling(s, s, s), d3dx.translation(x, y, z))))
+        inst.append((0, names.index(color), d3dx.multiply(d3dx.scaling(s, s, s), d3dx.translation(x, y, z))))
     # the overlap drawn again in the other order, offset right: depth decides, not draw order
     for key in ("overlap_near", "overlap_far"):
         color, (x, y, z), s = LAYOUT[key]
-        inst.append(Instance(0, names.index(color), d3dx.multiply(d3dx.scaling(s, s, s), d3dx.translation(x + 2.5, y, z))))
+        inst.append((0, names.index(color), d3dx.multiply(d3dx.scaling(s, s, s), d3dx.translation(x + 2.5, y, z))))
     for mesh, key in ((1, "cw"), (2, "ccw")):
         color, (x, y, z) = TRIANGLES[key]
-        inst.append(Instance(mesh, names.index(color), d3dx.translation(x, y, z)))
+        inst.append((mesh, names.index(color), d3dx.translation(x, y, z)))
     cam = Camera(eye=(0, 0, 0), at=(0, 0, 1), fovy=np.pi / 2, znear=0.5, zfar=20.0)
-    return DrawList(meshes, materials, inst, cam, Light(), clear_color=(0, 0, 0, 1))
+    return DrawList.place(meshes, materials, inst, cam, light=Light(), clear_color=(0, 0, 0, 1))
 
 
 def project(point, size: int = SIZE) -> tuple[float, float]:

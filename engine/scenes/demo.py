@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from engine import d3dx
-from engine.drawlist import Camera, DrawList, Instance, Light, Material
+from engine.drawlist import Camera, DrawList, Light, Material
 from engine.scenes import primitives, textures
 
 
@@ -23,18 +23,18 @@ def build() -> DrawList:
         Material("pillar", diffuse=(0.85, 0.75, 0.3, 1.0), specular=(0.3, 0.3, 0.3), power=12.0),
     ]
     instances = [
-        Instance(0, 0),
-        Instance(1, 1, d3dx.translation(-1.2, 0.5, 0.5)),
-        Instance(2, 2, d3dx.translation(1.0, 0.6, -0.2)),
-        Instance(3, 3, d3dx.translation(0.2, 1.25, 2.2)),
-        Instance(3, 3, d3dx.translation(-2.6, 1.25, 2.6)),
+        (0, 0, None),
+        (1, 1, d3dx.translation(-1.2, 0.5, 0.5)),
+        (2, 2, d3dx.translation(1.0, 0.6, -0.2)),
+        (3, 3, d3dx.translation(0.2, 1.25, 2.2)),
+        (3, 3, d3dx.translation(-2.6, 1.25, 2.6)),
     ]
     camera = Camera(eye=(3.5, 3.0, -5.5), at=(0.0, 0.6, 0.5), fovy=np.pi / 4, znear=0.1, zfar=50.0)
     light = Light(direction=(0.5, -1.0, 0.35), color=(1.0, 0.96, 0.9), ambient=(0.22, 0.24, 0.3))
-    return DrawList(meshes, materials, instances, camera, light, clear_color=(0.35, 0.5, 0.75, 1.0))
+    return DrawList.place(meshes, materials, instances, camera, light=light, clear_color=(0.35, 0.5, 0.75, 1.0))
 
 
 def animate(scene: DrawList, t: float) -> None:
     """The crate turns a quarter turn every 2 s; time is injected, never read from a clock."""
     spin = d3dx.rotation_y(t * np.pi / 4)
-    scene.instances[1].world = d3dx.multiply(spin, d3dx.translation(-1.2, 0.5, 0.5))
+    scene.worlds[1] = d3dx.multiply(spin, d3dx.translation(-1.2, 0.5, 0.5))

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from engine import d3dx
-from engine.drawlist import Camera, DrawList, Instance, Light, Material, RenderView
+from engine.drawlist import Camera, DrawList, Light, Material, RenderView
 from engine.scenes import primitives, textures
 
 SCREEN_CENTRE = (0.0, 0.0, 4.0)
@@ -36,16 +36,16 @@ def build() -> DrawList:
     ]
     yard = YARD  # the yard the second camera watches, behind the monitor
     instances = [
-        Instance(0, 0, yard),
-        Instance(1, 1, d3dx.multiply(d3dx.multiply(d3dx.rotation_y(0.5), d3dx.translation(-1.0, 0.5, 0.0)), yard)),
-        Instance(2, 2, d3dx.multiply(d3dx.translation(1.2, 0.7, 0.5), yard)),
-        Instance(4, 4, d3dx.translation(SCREEN_CENTRE[0], SCREEN_CENTRE[1], SCREEN_CENTRE[2] + 0.11)),
-        Instance(3, 3, d3dx.translation(*SCREEN_CENTRE)),
-        Instance(5, 4, d3dx.translation(SCREEN_CENTRE[0], SCREEN_CENTRE[1] - 1.6, SCREEN_CENTRE[2] + 0.2)),
+        (0, 0, yard),
+        (1, 1, d3dx.multiply(d3dx.multiply(d3dx.rotation_y(0.5), d3dx.translation(-1.0, 0.5, 0.0)), yard)),
+        (2, 2, d3dx.multiply(d3dx.translation(1.2, 0.7, 0.5), yard)),
+        (4, 4, d3dx.translation(SCREEN_CENTRE[0], SCREEN_CENTRE[1], SCREEN_CENTRE[2] + 0.11)),
+        (3, 3, d3dx.translation(*SCREEN_CENTRE)),
+        (5, 4, d3dx.translation(SCREEN_CENTRE[0], SCREEN_CENTRE[1] - 1.6, SCREEN_CENTRE[2] + 0.2)),
     ]
     main = Camera(eye=(0, 0, 0), at=(0, 0, 1), fovy=np.pi / 3, znear=0.1, zfar=80.0)
     view = RenderView("monitor", second_camera(), size=RT_SIZE, clear_color=(0.55, 0.35, 0.6, 1.0))
-    return DrawList(meshes, materials, instances, main, Light(direction=(0.3, -1.0, 0.5)),
+    return DrawList.place(meshes, materials, instances, main, light=Light(direction=(0.3, -1.0, 0.5)),
                     clear_color=(0.35, 0.5, 0.75, 1.0), views=[view])
 
 
@@ -63,5 +63,5 @@ def screen_rect(width: int, height: int) -> tuple[float, float, float, float]:
 def animate(scene: DrawList, t: float) -> None:
     """The ball circles the crate; the monitor follows it live."""
     yard = YARD
-    scene.instances[2].world = d3dx.multiply(
+    scene.worlds[2] = d3dx.multiply(
         d3dx.translation(1.6 * np.cos(t), 0.7, 1.6 * np.sin(t)), yard)

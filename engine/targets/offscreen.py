@@ -53,6 +53,16 @@ class OffscreenTarget:
     def aspect(self) -> float:
         return self.width / self.height
 
+    def sync(self) -> None:
+        """Wait until the GPU has finished everything submitted (reads back one texel)."""
+        enc = self.ctx.device.create_command_encoder(label="sync")
+        enc.copy_texture_to_buffer({"texture": self.color},
+                                   {"buffer": self._readback, "offset": 0, "bytes_per_row": self._row},
+                                   (1, 1, 1))
+        self.ctx.queue.submit([enc.finish()])
+        self._readback.map_sync(wgpu.MapMode.READ, 0, 4)
+        self._readback.unmap()
+
     def read(self) -> np.ndarray:
         """(H, W, 4) uint8 copy of the colour texture; waits for the GPU."""
         device = self.ctx.device

@@ -39,7 +39,7 @@ def test_ground_is_textured_and_lit(image):
 def test_ball_is_lit_from_the_light_side(image):
     # the light travels along +x and -y: the ball's upper-left (facing the light) is brighter
     scene = demo.build()
-    centre = np.asarray(scene.instances[2].world)[3, :3]
+    centre = scene.worlds[2, 3, :3]
     lit_c, lit_r = project(centre + np.array([-0.3, 0.4, 0.0]))
     dark_c, dark_r = project(centre + np.array([0.45, -0.2, 0.0]))
     assert image[lit_r, lit_c, :3].astype(int).sum() > image[dark_r, dark_c, :3].astype(int).sum() + 60
@@ -59,7 +59,7 @@ def test_depth_test_hides_what_is_behind(gpu):
     # first pillar; where both project, the ball's blue must win over the pillar's yellow
     scene = demo.build()
     with_ball = _render(gpu, scene)
-    scene.instances[2].world = d3dx.translation(0.0, -50.0, 0.0)  # move the ball out of view
+    scene.worlds[2] = d3dx.translation(0.0, -50.0, 0.0)  # move the ball out of view
     without_ball = _render(gpu, scene)
     c, r = project((0.2, 0.1, 2.2))  # on the pillar's axis near its base, behind the ball
     pillar, ball = without_ball[r, c, :3].astype(int), with_ball[r, c, :3].astype(int)

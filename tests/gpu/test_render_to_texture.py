@@ -31,10 +31,10 @@ def main_image(gpu):
 def direct_from_second_camera(gpu):
     scene = monitor.build()
     monitor.animate(scene, T)
-    keep = [i for i in scene.instances if scene.materials[i.material].render_target is None]
+    keep = [i for i, inst in enumerate(scene.instances) if scene.materials[inst.material].render_target is None]
     view = scene.views[0]
-    direct = DrawList(scene.meshes, scene.materials, keep, view.camera, scene.light,
-                      clear_color=view.clear_color)
+    direct = DrawList(scene.meshes, scene.materials, [scene.instances[i] for i in keep], scene.worlds[keep],
+                      view.camera, scene.light, clear_color=view.clear_color)
     return render(gpu, direct, *monitor.RT_SIZE)[0]
 
 

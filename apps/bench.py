@@ -1,0 +1,41 @@
+"""`xframe bench`: benchmark scenarios (medians over steady frames)."""
+from __future__ import annotations
+
+import argparse
+import json
+
+from engine.errors import InputError
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("bench", help="run benchmark scenarios", description=__doc__)
+    p.add_argument("--json", action="store_true", help="print one JSON list of records")
+    p.add_argument("--scenario", action="append", help="only these scenarios (repeatable)")
+    p.add_argument("--n", type=int, action="append", help="only these n values (repeatable)")
+    p.add_argument("--frames", type=int, default=60, help="measured frames after warm-up (default 60)")
+    p.add_argument("--size", default="1280x720", help="WIDTHxHEIGHT (default 1280x720)")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from xframe_apps.capture import parse_size
+
+    from engine import bench
+    from engine.gpu.context import get_context
+
+    width, height = parse_size(args.size)
+    unknown = [s for s in args.scenario or [] if s not in bench.SCENARIOS]
+    if unknown:
+        raise InputError(f"--scenario {unknown[0]}: unknown; scenarios: {', '.join(bench.SCENARIOS)}")
+    if args.frames < 1 or any(n < 1 for n in args.n or []):
+        raise InputError("--frames and --n must be at least 1")
+    records = bench.run(get_context(), args.scenario, width, height, args.frames, args.n)
+    if args.json:
+        print(json.dumps(records))
+    else:
+        print(f"{'scenario':<18}{'n':>6}{'cpu ms':>10}{'gpu ms':>10}{'frame ms':>10}")
+        for r in records:
+            g = "n/a" if r["gpu_ms"] is None else f"{r['gpu_ms']:.3f}"
+            print(f"{r['scenario']:<18}{r['n']:>6}{r['cpu_ms']:>10.3f}{g:>10}{r['frame_ms']:>10.3f}")
+        print(f"adapter: {records[0]['adapter']}, {width}x{height}" if records else "no scenarios")
+    return 0
