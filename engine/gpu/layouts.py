@@ -56,3 +56,24 @@ RENDER_PARAMS = np.dtype([
 ])
 GROUP_RENDER, BINDING_RENDER_PARAMS = 2, 0
 WGSL_STRUCTS["RenderParams"] = RENDER_PARAMS
+
+# GPU skinning (engine.gpu.skinning; shaders/common/skinning.wgsl mirrors these). Group 3, not 2:
+# group 2 is the render-state uniforms, which a skinned forward variant may need as well.
+GROUP_SKIN = 3
+BINDING_PALETTE = 0  # array<mat4x4f>, D3DX bone matrices uploaded unchanged
+# compute pre-skinning only (same group): source vertices, influences, skinned output
+BINDING_SKIN_SOURCE, BINDING_SKIN_INFLUENCES, BINDING_SKIN_OUTPUT = 1, 2, 3
+SKIN_WORKGROUP_SIZE = 64
+
+# the second vertex buffer of a skinned mesh: 4 bone indices and 4 weights per vertex
+SKIN_INFLUENCE = np.dtype([
+    ("bones", np.uint32, 4),
+    ("weights", f4, 4),
+])
+SKIN_VERTEX_ATTRIBUTES = [
+    {"shader_location": 3, "offset": 0, "format": "uint32x4"},  # bone indices
+    {"shader_location": 4, "offset": 16, "format": "float32x4"},  # weights
+]
+SKIN_VERTEX_LAYOUT = {"array_stride": SKIN_INFLUENCE.itemsize, "step_mode": "vertex",
+                      "attributes": SKIN_VERTEX_ATTRIBUTES}
+WGSL_STRUCTS["SkinInfluence"] = SKIN_INFLUENCE

@@ -1,0 +1,11 @@
+// Render-state uniforms (D3DRS_FOG*, D3DRS_ALPHAREF); mirrors engine/gpu/layouts.py (RENDER_PARAMS,
+// GROUP_RENDER, BINDING_RENDER_PARAMS). Filled by engine.renderstate.uniform_values.
+struct RenderParams {
+  fog_color: vec4f,   // linear rgba
+  fog_start: f32,
+  fog_end: f32,
+  fog_density: f32,
+  alpha_ref: f32,     // ALPHAREF / 255
+};
+
+@group(2) @binding(0) var<uniform> render_params: RenderParams;
