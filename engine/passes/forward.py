@@ -10,10 +10,11 @@ from __future__ import annotations
 import numpy as np
 import wgpu
 
-from engine import d3dx
+from engine import d3dx, renderstate
 from engine.drawlist import Camera, DrawList, Material
 from engine.gpu import layouts
 from engine.gpu.upload import WHITE, GpuMesh, create_texture
+from engine.renderstate import RenderState
 
 DEPTH_FORMAT = wgpu.TextureFormat.depth24plus_stencil8
 
@@ -50,6 +51,10 @@ FRAME_ENTRIES = [
      "buffer": {"type": "uniform"}},
     {"binding": layouts.BINDING_OBJECTS, "visibility": wgpu.ShaderStage.VERTEX,
      "buffer": {"type": "read-only-storage"}},
+]
+RENDER_ENTRIES = [
+    {"binding": layouts.BINDING_RENDER_PARAMS, "visibility": wgpu.ShaderStage.FRAGMENT,
+     "buffer": {"type": "uniform"}},
 ]
 MATERIAL_ENTRIES = [
     {"binding": layouts.BINDING_MATERIAL, "visibility": wgpu.ShaderStage.FRAGMENT, "buffer": {"type": "uniform"}},
@@ -164,12 +169,18 @@ class ViewUniforms:
 
 
 class ForwardPass:
-    """Pipeline + draw loop; draws sorted by material then mesh at load time, kept in a bundle."""
+    """Pipeline + draw loop under one D3D9 RenderState; draws sorted by material then mesh at
+    load time and kept in a render bundle."""
 
     def __init__(self, scene_gpu: SceneGpu, color_format: str, depth_format: str = DEPTH_FORMAT,
-                 sample_count: int = 1, skip_render_target: str | None = None):
+                 sample_count: int = 1, skip_render_target: str | None = None,
+                 state: RenderState | None = None):
         self.sg = scene_gpu
         self.color_format, self.depth_format, self.sample_count = color_format, depth_format, sample_count
+        self.features = tuple(scene_gpu.ctx.adapter.features)
+        self.state = RenderState()
+        self._params = None
+        self.set_state(state or RenderState())
         scene = scene_gpu.scene
         # a view rendered into `skip_render_target` must not draw what samples it (feedback)
         keep = [i for i, inst in enumerate(scene.instances)
@@ -191,21 +202,45 @@ class ForwardPass:
 
     def rebuild(self, ctx) -> None:
         self._bundles.clear()
+        self._params = None
+        self.set_state(self.state)
+
+    def set_state(self, state: RenderState) -> None:
+        """Change render states (SetRenderState): validated now; uniforms rewritten in place."""
+        renderstate.validate(state, self.color_format, self.depth_format, self.sample_count,
+                             features=self.features)
+        ctx = self.sg.ctx
+        if self._params is None:
+            self._params = ctx.device.create_buffer(
+                label="render-params", size=layouts.RENDER_PARAMS.itemsize,
+                usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
+            layout = ctx.pipelines.bind_group_layout("render-params", RENDER_ENTRIES)
+            self._params_group = ctx.device.create_bind_group(layout=layout, entries=[
+                {"binding": layouts.BINDING_RENDER_PARAMS, "resource": {"buffer": self._params}}])
+        ctx.queue.write_buffer(self._params, 0, renderstate.uniform_values(state).tobytes())
+        self.state = state
+        self._dynamic = renderstate.dynamic_state(state)
 
     def pipeline(self):
-        key = ("forward", self.color_format, self.depth_format, self.sample_count)
+        args = (self.state, self.color_format, self.depth_format, self.sample_count)
+        key = ("forward", renderstate.pipeline_key(*args, features=self.features))
         ctx = self.sg.ctx
 
         def make(device):
-            module = ctx.shaders.get("passes/forward.wgsl")
+            parts = renderstate.pipeline_descriptor_parts(*args, features=self.features)
+            defines = renderstate.shader_defines(self.state)
+            if defines.get("FOG_MODE", "none") != "none":
+                defines["FOG"] = 1
+            module = ctx.shaders.get("passes/forward.wgsl", defines)
+            render_layout = ctx.pipelines.bind_group_layout("render-params", RENDER_ENTRIES)
             return device.create_render_pipeline(
                 label="forward",
-                layout=device.create_pipeline_layout(bind_group_layouts=[self.sg.frame_layout, self.sg.material_layout]),
+                layout=device.create_pipeline_layout(
+                    bind_group_layouts=[self.sg.frame_layout, self.sg.material_layout, render_layout]),
                 vertex={"module": module, "entry_point": "vs_main", "buffers": [layouts.VERTEX_LAYOUT]},
-                primitive={"topology": "triangle-list", "front_face": "cw", "cull_mode": "back"},
-                depth_stencil={"format": self.depth_format, "depth_write_enabled": True, "depth_compare": "less"},
-                multisample={"count": self.sample_count},
-                fragment={"module": module, "entry_point": "fs_main", "targets": [{"format": self.color_format}]},
+                primitive=parts["primitive"], depth_stencil=parts["depth_stencil"],
+                multisample=parts["multisample"],
+                fragment={"module": module, "entry_point": "fs_main", "targets": [parts["color_target"]]},
             )
 
         return ctx.pipelines.render_pipeline(key, make)
@@ -213,12 +248,14 @@ class ForwardPass:
     def draw(self, rpass, view: ViewUniforms) -> None:
         """Replay this view's render bundle (recorded once; again only if a bind group changed)."""
         groups = tuple(id(g) for g in self.sg.material_groups)
+        pipe = self.pipeline()
         cached = self._bundles.get(id(view))
-        if cached is None or cached[0] != groups or cached[1] is not view.group:
-            cached = (groups, view.group, self._record(view))
+        if cached is None or cached[0] != groups or cached[1] is not view.group or cached[2] is not pipe:
+            cached = (groups, view.group, pipe, self._record(view))
             self._bundles[id(view)] = cached
             self.bundles_recorded += 1
-        rpass.execute_bundles([cached[2]])
+        self._dynamic.apply(rpass)  # stencil reference and blend constant: bundles cannot set them
+        rpass.execute_bundles([cached[3]])
 
     def _record(self, view: ViewUniforms):
         enc = self.sg.ctx.device.create_render_bundle_encoder(
@@ -232,6 +269,7 @@ class ForwardPass:
         sg = self.sg
         rpass.set_pipeline(self.pipeline())
         rpass.set_bind_group(0, view.group)
+        rpass.set_bind_group(layouts.GROUP_RENDER, self._params_group)
         groups, meshes = sg.material_groups, sg.meshes
         count = 0
         for mat, mesh, first in self._cmds:

@@ -1,7 +1,15 @@
-// Forward pass: lit (or unlit) textured geometry.
+// Forward pass: lit (or unlit) textured geometry, with the D3D9 render-state variants
+// ALPHA_TEST (alpha test) and FOG (FOG_MODE linear/exp/exp2, FOG_RANGE) from engine.renderstate.
 #include "common/frame.wgsl"
 #include "common/material.wgsl"
 #include "common/lighting.wgsl"
+#include "common/alphatest.wgsl"
+#ifdef FOG
+#include "common/fog.wgsl"
+#endif
+#ifdef SKINNED
+#include "common/skinning.wgsl"
+#endif
 
 struct VsOut {
   @builtin(position) clip: vec4f,
@@ -12,13 +20,24 @@ struct VsOut {
 
 @vertex
 fn vs_main(@location(0) pos: vec3f, @location(1) normal: vec3f, @location(2) uv: vec2f,
+#ifdef SKINNED
+           @location(3) bones: vec4u, @location(4) weights: vec4f,
+#endif
            @builtin(instance_index) obj: u32) -> VsOut {
   let o = objects[obj];
+#ifdef SKINNED
+  // skin in mesh space (bone = offset x combined), then place the character by its world
+  let s = skin_vertex(pos, normal, bones, weights);
+  let wp = o.world * vec4f(s.position, 1.0);
+  let n = s.normal;
+#else
   let wp = o.world * vec4f(pos, 1.0);
+  let n = normal;
+#endif
   var out: VsOut;
   out.clip = frame.view_proj * wp;
   out.world_pos = wp.xyz;
-  out.normal = (o.normal_matrix * vec4f(normal, 0.0)).xyz;
+  out.normal = (o.normal_matrix * vec4f(n, 0.0)).xyz;
   out.uv = uv;
   return out;
 }
@@ -26,9 +45,14 @@ fn vs_main(@location(0) pos: vec3f, @location(1) normal: vec3f, @location(2) uv:
 @fragment
 fn fs_main(in: VsOut) -> @location(0) vec4f {
   let base = material.diffuse * textureSample(diffuse_map, diffuse_sampler, in.uv);
+  alpha_test(base.a);
   var rgb = base.rgb;
   if (material.emissive.w > 0.5) {
     rgb = light_surface(normalize(in.normal), in.world_pos, base);
   }
-  return vec4f(rgb + material.emissive.rgb, base.a);
+  rgb += material.emissive.rgb;
+#ifdef FOG
+  rgb = apply_fog(rgb, fog_factor(fog_distance((frame.view * vec4f(in.world_pos, 1.0)).xyz)));
+#endif
+  return vec4f(rgb, base.a);
 }

@@ -1,0 +1,56 @@
+"""The forward pass runs under D3D9 render states: fog and alpha test change its pixels."""
+from __future__ import annotations
+
+import numpy as np
+
+from engine.gpu.upload import linear_to_srgb, srgb_to_linear
+from engine.render import SceneRenderer
+from engine.renderstate import RenderState
+from engine.scenes import demo
+from engine.targets.offscreen import OffscreenTarget
+
+W, H = 160, 90
+
+
+def render(gpu, state=None):
+    tgt = OffscreenTarget(gpu, W, H)
+    r = SceneRenderer(gpu, demo.build(), tgt.format)
+    if state is not None:
+        r.main_pass.set_state(state)
+    r.render(tgt.output, W, H)
+    return tgt.read()[..., :3].astype(int)
+
+
+def test_linear_fog_turns_far_geometry_into_fog_colour(gpu):
+    plain = render(gpu)
+    # everything beyond 2 units of view depth is fully fogged; the sky (the clear) is not geometry
+    fogged = render(gpu, RenderState(FOGENABLE=True, FOGTABLEMODE="LINEAR", FOGSTART=0.5, FOGEND=2.0,
+                                     FOGCOLOR=0xFF808080))
+    sky = plain[0, 0]
+    assert np.array_equal(fogged[0], plain[0])
+    geometry = np.any(plain != sky, axis=2)
+    fog = np.round(linear_to_srgb(srgb_to_linear(128 / 255.0)) * 255)  # the D3DCOLOR is sRGB bytes
+    assert np.all(np.abs(fogged[geometry] - fog) <= 1)
+
+
+def test_alpha_test_greater_than_255_discards_everything(gpu):
+    plain = render(gpu)
+    # ALPHAREF 255 with GREATER: no 8-bit alpha passes, only the clear colour is left
+    gone = render(gpu, RenderState(ALPHATESTENABLE=True, ALPHAFUNC="GREATER", ALPHAREF=255))
+    assert np.all(gone == plain[0, 0])
+    kept = render(gpu, RenderState(ALPHATESTENABLE=True, ALPHAFUNC="GREATEREQUAL", ALPHAREF=255))
+    assert np.array_equal(kept, plain)
+
+
+def test_changing_state_reuses_pipelines(gpu):
+    tgt = OffscreenTarget(gpu, W, H)
+    r = SceneRenderer(gpu, demo.build(), tgt.format)
+    r.main_pass.set_state(RenderState(ALPHATESTENABLE=True, ALPHAFUNC="GREATER", ALPHAREF=1))
+    r.render(tgt.output, W, H)
+    before, bundles = gpu.pipelines.pipelines_created, r.main_pass.bundles_recorded
+    for ref in (10, 20, 30):  # ALPHAREF is a uniform, STENCILREF dynamic state: same pipeline
+        r.main_pass.set_state(RenderState(ALPHATESTENABLE=True, ALPHAFUNC="GREATER", ALPHAREF=ref,
+                                          STENCILREF=ref))
+        r.render(tgt.output, W, H)
+    assert gpu.pipelines.pipelines_created == before
+    assert r.main_pass.bundles_recorded == bundles
