@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -16,17 +17,24 @@ class CaptureSpec:
     width: int
     height: int
     color_space: str = "srgb"
+    set_name: str | None = None
 
 
-def load_scene(name: str):
-    """(drawlist, animate) for a built-in scene name; InputError naming the choices otherwise."""
+def load_scene(name: str, set_name: str | None = None):
+    """(drawlist, animate) for a built-in scene name or a .x file; InputError otherwise."""
+    if name.lower().endswith(".x") or Path(name).is_file():
+        from engine import xfile
+        from engine.scenes.xscene import XScene
+
+        if not Path(name).is_file():
+            raise InputError(f"{name}: no such file")
+        xs = XScene(xfile.load(name), set_name)
+        return xs.draw_list(0.0), xs.animate
+    if set_name is not None:
+        raise InputError(f"--set {set_name}: only .x files have animation sets")
     try:
         mod = scenes.get(name)
     except KeyError:
-        if name.lower().endswith(".x"):
-            raise InputError(f"{name}: rendering .x files is not available yet (loader and scene "
-                             "graph land with issues 3 and 5); built-in scenes: "
-                             f"{', '.join(scenes.BUILTIN)}") from None
         raise InputError(f"{name}: unknown scene; built-in scenes: {', '.join(scenes.BUILTIN)}") from None
     return mod.build(), mod.animate
 
@@ -40,7 +48,7 @@ class Capturer:
 
         self.ctx = ctx
         self.spec = spec
-        self.scene, self._animate = load_scene(spec.scene)
+        self.scene, self._animate = load_scene(spec.scene, spec.set_name)
         self.target = OffscreenTarget(ctx, spec.width, spec.height, spec.color_space)
         self.renderer = SceneRenderer(ctx, self.scene, self.target.format)
 

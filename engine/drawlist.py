@@ -123,6 +123,7 @@ class DrawList:
     light: Light = field(default_factory=Light)
     clear_color: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.0)
     views: list[RenderView] = field(default_factory=list)
+    dirty_meshes: set[int] = field(default_factory=set)  # vertices changed on the CPU (SOFTWARE skinning)
 
     def __post_init__(self):
         self.worlds = np.ascontiguousarray(np.asarray(self.worlds, np.float32).reshape(-1, 4, 4))

@@ -68,4 +68,5 @@ class SceneRenderer:
         if width <= 0 or height <= 0:
             return False
         self.scene_gpu.upload_objects()
+        self.scene_gpu.upload_meshes()
         return self.runner.run((width, height), {"output": output})

@@ -123,6 +123,12 @@ class SceneGpu:
         self.ctx.queue.write_buffer(self.material_buffers[index], 0,
                                     material_record(self.scene.materials[index]).tobytes())
 
+    def upload_meshes(self) -> None:
+        """Re-upload meshes whose vertices changed on the CPU (in place: no new buffer)."""
+        for i in self.scene.dirty_meshes:
+            self.ctx.queue.write_buffer(self.meshes[i].vertex_buffer, 0, self.scene.meshes[i].interleaved())
+        self.scene.dirty_meshes.clear()
+
     def upload_objects(self) -> None:
         n = len(self.scene.instances)
         if n:

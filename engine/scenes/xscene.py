@@ -1,0 +1,217 @@
+"""A loaded .x file as something to draw: frames -> hierarchy, animation sets -> controller,
+meshes -> per-material subsets, skins -> SOFTWARE-skinned vertices, posed at any time.
+
+Vertices are expanded once at load so that each (position, normal index) corner pair becomes one
+GPU vertex (the .x format indexes normals per face corner); skin data follows the expanded
+vertices through that map. Rigid meshes are placed by their frame's world matrix; skinned ones
+by their bones (bone = offset x combined) with an identity world, as in D3D's SkinnedMesh sample.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from engine import d3dx
+from engine.anim.controller import AnimationController
+from engine.anim.keys import CLOSED, LINEAR, OPEN, SPLINE
+from engine.anim.keys import Animation as AnimTrack
+from engine.anim.keys import AnimationKey as AnimKey
+from engine.anim.keys import AnimationSet as AnimSet
+from engine.drawlist import Camera, DrawList, Light, Material, MeshData, Texture
+from engine.errors import InputError
+from engine.pose.hierarchy import Hierarchy
+from engine.pose.palette import palette
+from engine.skin.software import skin_vertices
+from engine.skin.weights import SkinWeights, build_skin
+
+
+def hierarchy_of(xf) -> tuple[Hierarchy, dict[int, int]]:
+    """Hierarchy over every Frame (file order, parents first); id(frame) -> index."""
+    names, parents, locals_, index = [], [], [], {}
+    for frame, parent in xf.walk_frames():
+        index[id(frame)] = len(names)
+        names.append(frame.name or "")
+        parents.append(-1 if parent is None else index[id(parent)])
+        locals_.append(frame.matrix)
+    if not names:  # a file of bare meshes: one implicit root
+        names, parents, locals_ = [""], [-1], [np.eye(4)]
+    return Hierarchy(tuple(names), np.array(parents), np.array(locals_, np.float32)), index
+
+
+def animation_sets_of(xf) -> list[AnimSet]:
+    sets = []
+    for k, s in enumerate(xf.animation_sets):
+        tracks = []
+        for a in s.animations:
+            if a.target is None or not a.keys:
+                continue
+            opt = a.options
+            tracks.append(AnimTrack(
+                a.target, tuple(AnimKey(key.key_type, key.times, key.values) for key in a.keys),
+                open_closed=CLOSED if opt is None or not opt.open else OPEN,
+                position_quality=LINEAR if opt is None or opt.linear_positions else SPLINE))
+        tps = s.ticks_per_second if s.ticks_per_second_source == "file" else None
+        sets.append(AnimSet.from_x(s.name or f"set{k}", tracks, tps))
+    return sets
+
+
+def triangle_corners(mesh) -> np.ndarray:
+    """(T, 3) positions in the flat face_indices list of each triangle's corners (fan order)."""
+    sizes = mesh.face_sizes.astype(np.int64)
+    per_face = np.maximum(sizes - 2, 0)
+    first_tri = np.cumsum(per_face) - per_face
+    f = mesh.triangle_faces.astype(np.int64)
+    start = mesh.face_starts[f]
+    i = np.arange(len(f)) - first_tri[f] + 1
+    return np.stack([start, start + i, start + i + 1], axis=1)
+
+
+def smooth_normals(positions: np.ndarray, tris: np.ndarray) -> np.ndarray:
+    p0, p1, p2 = (positions[tris[:, k]] for k in range(3))
+    fn = np.cross(p1 - p0, p2 - p0)  # outward for clockwise-front triangles (left-handed)
+    n = np.zeros_like(positions)
+    for k in range(3):
+        np.add.at(n, tris[:, k], fn)
+    length = np.linalg.norm(n, axis=1, keepdims=True)
+    return np.divide(n, length, out=np.zeros_like(n), where=length > 0)
+
+
+@dataclass
+class XMesh:
+    """One .x Mesh expanded for drawing: shared vertices, one index list per material."""
+
+    name: str
+    frame: int  # hierarchy index placing it (rigid meshes)
+    source: np.ndarray  # (V',) original vertex of each expanded vertex
+    positions: np.ndarray
+    normals: np.ndarray
+    uvs: np.ndarray
+    subsets: list[tuple[int, np.ndarray]]  # (material index in the XScene, triangle indices)
+    skin: object | None = None
+
+
+class XScene:
+    def __init__(self, xf, set_name: str | None = None, texture_loader=None):
+        from engine.xfile.textures import read_texture
+
+        self.xf = xf
+        self.hierarchy, frame_index = hierarchy_of(xf)
+        self.sets = animation_sets_of(xf)
+        self.controller = AnimationController(self.hierarchy, self.sets, tracks=1)
+        if set_name is not None:
+            names = [s.name for s in self.sets]
+            if set_name not in names:
+                raise InputError(f"{xf.source}: no animation set {set_name!r} (sets: {', '.join(names) or 'none'})")
+            self.controller.set_track_animation_set(0, set_name)
+        self.set_name = set_name or (self.sets[0].name if self.sets else None)
+        load = texture_loader or read_texture
+        textures: dict[str, Texture] = {}
+        self.materials: list[Material] = []
+        mat_index: dict[int, int] = {}
+        for m in xf.materials:
+            tex = None
+            if m.texture is not None:
+                key = str(m.texture.resolved or m.texture.name)
+                if key not in textures:
+                    textures[key] = Texture(m.texture.name, load(m.texture))
+                tex = textures[key]
+            mat_index[id(m)] = len(self.materials)
+            self.materials.append(Material(m.name or f"material{len(self.materials)}",
+                                           diffuse=tuple(float(c) for c in m.diffuse),
+                                           specular=tuple(float(c) for c in m.specular), power=float(m.power),
+                                           emissive=tuple(float(c) for c in m.emissive), texture=tex))
+        frame_by_name = {f.name: frame_index[id(f)] for f, _ in xf.walk_frames() if f.name}
+        self.meshes = [self._expand(m, frame_by_name, mat_index) for m in xf.meshes]
+
+    def _expand(self, m, frame_by_name, mat_index) -> XMesh:
+        corners = triangle_corners(m)
+        vert = m.face_indices[corners].astype(np.int64)
+        if m.normals is not None and m.normal_indices is not None and len(m.normal_indices) == len(m.face_indices):
+            nrm = m.normal_indices[corners].astype(np.int64)
+        else:
+            nrm = None
+        key = vert if nrm is None else vert * (len(m.normals) + 1) + nrm
+        _, first, inverse = np.unique(key.reshape(-1), return_index=True, return_inverse=True)
+        source = vert.reshape(-1)[first]
+        positions = m.positions[source]
+        tris = inverse.reshape(-1, 3).astype(np.uint32)
+        if nrm is not None:
+            normals = m.normals[nrm.reshape(-1)[first]]
+        else:
+            normals = smooth_normals(positions, tris.astype(np.int64))
+        uvs = m.texcoords[source] if m.texcoords is not None else np.zeros((len(source), 2), np.float32)
+        subsets = []
+        if m.materials and m.material_ids is not None:
+            tri_mat = m.material_ids[m.triangle_faces]
+            for k, mat in enumerate(m.materials):
+                sel = np.flatnonzero(tri_mat == k)
+                if sel.size:
+                    subsets.append((mat_index[id(mat)], tris[sel].reshape(-1)))
+        else:
+            if not any(mt.name == "default" for mt in self.materials):
+                self.materials.append(Material("default", diffuse=(0.8, 0.8, 0.8, 1.0)))
+            subsets.append((len(self.materials) - 1, tris.reshape(-1)))
+        frame = frame_by_name.get(m.frame, 0) if m.frame else 0
+        xm = XMesh(m.name or "mesh", frame, source, positions, normals, uvs, subsets)
+        if m.skin_weights:
+            sws = [SkinWeights(s.bone, s.vertices, s.weights, s.offset) for s in m.skin_weights]
+            xm.skin = build_skin(sws, len(m.positions), self.hierarchy)
+        return xm
+
+    def worlds(self, t: float) -> np.ndarray:
+        self.controller.set_time(t)
+        return self.controller.world_matrices()
+
+    def posed_vertices(self, xm: XMesh, worlds: np.ndarray):
+        """SOFTWARE skinning of one mesh's expanded vertices (skin data via the corner map)."""
+        pal = palette(worlds, xm.skin.bone_frames, xm.skin.offsets)
+        idx, w = xm.skin.indices[xm.source], xm.skin.weights[xm.source]
+        return skin_vertices(xm.positions, xm.normals, idx, w, pal)
+
+    # --- as a DrawList -------------------------------------------------------------------------
+    def draw_list(self, t: float = 0.0) -> DrawList:
+        worlds = self.worlds(t)
+        meshes, placed, self._mesh_slots = [], [], []
+        for xm in self.meshes:
+            pos, nrm = self.posed_vertices(xm, worlds) if xm.skin else (xm.positions, xm.normals)
+            world = np.eye(4, dtype=np.float32) if xm.skin else worlds[xm.frame]
+            for mat, idx in xm.subsets:
+                self._mesh_slots.append((xm, len(meshes)))
+                meshes.append(MeshData(f"{xm.name}/{self.materials[mat].name}", pos, nrm, xm.uvs, idx))
+                placed.append((len(meshes) - 1, mat, world))
+        scene = DrawList.place(meshes, self.materials, placed, self.auto_camera(meshes, placed),
+                               light=Light(direction=(0.3, -0.8, 0.6)), clear_color=(0.3, 0.35, 0.45, 1.0))
+        return scene
+
+    def animate(self, scene: DrawList, t: float) -> None:
+        """Pose at time t: rigid worlds, and re-skinned vertices of skinned meshes (dirty)."""
+        worlds = self.worlds(t)
+        posed = {}
+        for k, (xm, slot) in enumerate(self._mesh_slots):
+            if xm.skin is None:
+                scene.worlds[k] = worlds[xm.frame]
+            else:
+                if id(xm) not in posed:
+                    posed[id(xm)] = self.posed_vertices(xm, worlds)
+                pos, nrm = posed[id(xm)]
+                scene.meshes[slot].positions[:] = pos
+                scene.meshes[slot].normals[:] = nrm
+                scene.dirty_meshes.add(slot)
+
+    @staticmethod
+    def auto_camera(meshes, placed) -> Camera:
+        """Frame the bounding box from the front (-z), a little above, with a 45 degree fov."""
+        pts = [d3dx.transform_coord(meshes[m].positions, np.asarray(w)) for m, _, w in placed if len(meshes[m].positions)]
+        if not pts:
+            return Camera(eye=(0, 0, -5), at=(0, 0, 0))
+        allp = np.concatenate(pts)
+        lo, hi = allp.min(axis=0), allp.max(axis=0)
+        centre = (lo + hi) / 2
+        radius = float(np.linalg.norm(hi - lo)) / 2 or 1.0
+        dist = radius / np.sin(np.pi / 8) * 1.05
+        direction = np.array([0.35, 0.35, -1.0])
+        direction /= np.linalg.norm(direction)
+        eye = centre + direction * dist
+        return Camera(eye=tuple(eye), at=tuple(centre), fovy=np.pi / 4,
+                      znear=max(dist - radius * 1.5, dist * 0.01), zfar=dist + radius * 1.5)
