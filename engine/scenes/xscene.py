@@ -156,7 +156,8 @@ class XScene:
         xm = XMesh(m.name or "mesh", frame, source, positions, normals, uvs, subsets)
         if m.skin_weights:
             sws = [SkinWeights(s.bone, s.vertices, s.weights, s.offset) for s in m.skin_weights]
-            xm.skin = build_skin(sws, len(m.positions), self.hierarchy)
+            dup = m.duplicates if m.duplicates is not None and len(m.duplicates) == len(m.positions) else None
+            xm.skin = build_skin(sws, len(m.positions), self.hierarchy, duplication=dup)
         return xm
 
     def worlds(self, t: float) -> np.ndarray:

@@ -70,3 +70,20 @@ def test_bad_x_file_exits_2(tmp_path, capsys):
 def test_unknown_animation_set_exits_2(tmp_path, capsys):
     assert main(["capture", str(TINY), "--set", "dance", "--out", str(tmp_path / "o.png")]) == 2
     assert "no animation set 'dance'" in capsys.readouterr().err
+
+
+CHARACTER = Path(__file__).resolve().parents[2] / "assets" / "character" / "character.x"
+
+
+@pytest.fixture(scope="module")
+def character_frames(gpu):
+    return {t: render_scene(str(CHARACTER), S, S, t=t, ctx=gpu) for t in (0.0, 0.3)}
+
+
+def test_project_character_walks(character_frames):
+    a, b = (f[..., :3].astype(int) for f in (character_frames[0.0], character_frames[0.3]))
+    assert np.mean(np.any(a != b, axis=2)) > 0.01
+
+
+def test_project_character_golden(character_frames, golden):
+    golden("character_walk_t0.3", character_frames[0.3], tol=2, max_fraction=0.003)

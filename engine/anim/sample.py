@@ -1,0 +1,78 @@
+"""Sampling a bound animation set: every animated frame of every character in one pass.
+
+Time runs in seconds; the set's ticks per second turn it into ticks. A closed (looping) row
+wraps over the set's period (its last key time over all frames, as in D3DX), an open row holds
+its first and last keys outside its range. Rotation rows slerp along the shorter arc
+(``d3dx.quaternion_slerp``); scale lerps; translation lerps, or follows the Catmull-Rom spline
+when the Animation's AnimationOptions ask for spline position quality.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from engine import d3dx
+from engine.anim.srt import LocalPose
+from engine.anim.tracks import BoundSet, Channel
+
+
+def sample_pose(bound: BoundSet, seconds) -> LocalPose:
+    """Pose of every frame at ``seconds`` (C,) -> LocalPose of shape (C, N, ...).
+
+    Frames (and channels) the set has no keys for keep their rest value.
+    """
+    ticks = np.asarray(seconds, dtype=np.float64).reshape(-1) * bound.ticks_per_second
+    c = len(ticks)
+    out = []
+    for ch, base, sampler in ((bound.scale, bound.base.scale, _lerp),
+                              (bound.rotation, bound.base.rotation, _slerp),
+                              (bound.translation, bound.base.translation, _translation)):
+        arr = np.broadcast_to(base, (c,) + base.shape).copy()
+        if len(ch):
+            arr[:, ch.frames] = sampler(ch, *_segments(ch, ticks, bound.period_ticks))
+        out.append(arr)
+    return LocalPose(scale=out[0], rotation=out[1], translation=out[2])
+
+
+def sample_locals(bound: BoundSet, seconds) -> np.ndarray:
+    """(C, N, 4, 4) local matrices; frames the set does not animate keep their rest matrix."""
+    m = sample_pose(bound, seconds).matrices()
+    return np.where(bound.animated[:, None, None], m, bound.rest_locals).astype(np.float32)
+
+
+def _segments(ch: Channel, ticks: np.ndarray, period: float):
+    """Key pair (i0, i1) around each query and the fraction u in [0, 1], all (C, M)."""
+    t = np.broadcast_to(ticks[:, None], (len(ticks), len(ch)))
+    if period > 0.0:
+        t = np.where(ch.closed, np.mod(t, period), t)
+    t = np.clip(t, ch.t_first, ch.t_last)
+    i0 = np.searchsorted(ch.search, t + ch.row_shift, side="right") - 1
+    i0 = np.clip(i0, ch.first, ch.last)
+    i1 = np.minimum(i0 + 1, ch.last)
+    t0 = ch.times[i0]
+    h = ch.times[i1] - t0
+    u = np.where(h > 0.0, (t - t0) / np.where(h > 0.0, h, 1.0), 0.0)
+    return i0, i1, np.clip(u, 0.0, 1.0), h
+
+
+def _lerp(ch: Channel, i0, i1, u, h) -> np.ndarray:
+    v0 = ch.values[i0]
+    return v0 + u[..., None] * (ch.values[i1] - v0)
+
+
+def _slerp(ch: Channel, i0, i1, u, h) -> np.ndarray:
+    return d3dx.quaternion_slerp(ch.values[i0], ch.values[i1], u).astype(np.float64)
+
+
+def _translation(ch: Channel, i0, i1, u, h) -> np.ndarray:
+    linear = _lerp(ch, i0, i1, u, h)
+    if not ch.spline.any():
+        return linear
+    # Cubic Hermite with Catmull-Rom tangents; tangents are per tick, so scale by the span h.
+    u2, u3 = u * u, u * u * u
+    h00, h10 = 2 * u3 - 3 * u2 + 1, u3 - 2 * u2 + u
+    h01, h11 = -2 * u3 + 3 * u2, u3 - u2
+    hh = h[..., None]
+    spline = (h00[..., None] * ch.values[i0] + (h10[..., None] * hh) * ch.tangents[i0]
+              + h01[..., None] * ch.values[i1] + (h11[..., None] * hh) * ch.tangents[i1])
+    return np.where(ch.spline[:, None], spline, linear)
