@@ -1,0 +1,129 @@
+"""Text .x lexer: bytes -> TokenStream.
+
+Separators are only significant outside numeric runs (template member declarations); inside a
+run they are whitespace, which is what lets every exporter's style through: ``1;2;3;,``,
+``;;`` and ``;;;`` closers, ``AnimationKey{0;2;0;4;1,0,0,0;;,29;...}`` with no whitespace at all.
+"""
+from __future__ import annotations
+
+import re
+
+from . import numbers
+from .tokens import (
+    CBRACE,
+    CBRACKET,
+    COMMA,
+    DOT,
+    GUID,
+    NAME,
+    NUMBERS,
+    OBRACE,
+    OBRACKET,
+    SEMICOLON,
+    STRING,
+    TEMPLATE,
+    TokenStream,
+)
+
+# whitespace and comments, then one token (or the end)
+_TOKEN = re.compile(rb"""
+(?:[\s\x00]+|//[^\n]*|\#[^\n]*)*
+(?:(?P<num>[-+]?\.?[0-9][-+0-9.eE,;\s]*)
+|(?P<name>[A-Za-z_\x80-\xff][A-Za-z0-9_.\-\x80-\xff]*)
+|(?P<str>"[^"]*")
+|(?P<guid><[^<>]*>)
+|(?P<punct>[{}\[\];,.])
+|(?P<end>\Z))
+""", re.VERBOSE)
+_SKIP = re.compile(rb"(?:[\s\x00]+|//[^\n]*|\#[^\n]*)*")
+_DIGIT_NAME = re.compile(rb"[0-9A-Za-z_\x80-\xff][A-Za-z0-9_.\-\x80-\xff]*")
+_GUID = re.compile(rb"\s*([0-9A-Fa-f]{8}-[0-9A-Fa-f]{4}-[0-9A-Fa-f]{4}-[0-9A-Fa-f]{4}-[0-9A-Fa-f]{12})\s*")
+_PUNCT = {ord("{"): OBRACE, ord("}"): CBRACE, ord("["): OBRACKET, ord("]"): CBRACKET,
+          ord(";"): SEMICOLON, ord(","): COMMA, ord("."): DOT}
+# names are ASCII letters, digits, _ - . and any Latin-1 letter byte (exporters write umlauts)
+_IDENT_START = [c >= 0x80 or chr(c).isalpha() or chr(c) == "_" for c in range(256)]
+_RUN_SEPARATORS = b" \t\r\n\f\v,;"
+
+
+def lex_text(data: bytes, source: str, float_bits: int = 32, start: int = 16,
+             inflated: bool = False) -> TokenStream:
+    tokens: list = []
+    spans: dict[int, tuple[int, int]] = {}  # token index -> numeric run span
+    stream = TokenStream(source, tokens, float_bits, len(data), None, text=data, inflated=inflated)
+    match = _TOKEN.match
+    pos, end = start, len(data)
+    while True:
+        m = match(data, pos)
+        if m is None:
+            bad = _SKIP.match(data, pos).end()
+            raise stream.error(bad, _unexpected(data, bad))
+        kind = m.lastgroup
+        pos = m.start(kind)
+        stop = m.end()
+        if kind == "num":
+            if stop < end and _IDENT_START[data[stop]]:
+                # "3;effect" or "1Bone": the run's last word belongs to a name that follows
+                cut = max(data.rfind(bytes((c,)), pos, stop) for c in _RUN_SEPARATORS)
+                if cut < 0:
+                    name = _DIGIT_NAME.match(data, pos)
+                    if name is None:  # "-5abc", ".5e"+letters: neither a number nor a name
+                        word = _DIGIT_NAME.match(data, stop).end()
+                        raise stream.error(pos, f"expected a number or a name, found "
+                                                f"'{data[pos:word][:40].decode('latin-1')}'")
+                    name_end = name.end()
+                    tokens.append((NAME, data[pos:name_end].decode("latin-1"), pos))
+                    pos = name_end
+                    continue
+                stop = cut + 1
+            spans[len(tokens)] = (pos, stop)
+            tokens.append((NUMBERS, None, pos))
+        elif kind == "name":
+            word = data[pos:stop]
+            if word == b"template":
+                tokens.append((TEMPLATE, None, pos))
+            else:
+                tokens.append((NAME, word.decode("latin-1"), pos))
+        elif kind == "str":
+            tokens.append((STRING, data[pos + 1:stop - 1].decode("latin-1"), pos))
+        elif kind == "guid":
+            g = _GUID.fullmatch(data, pos + 1, stop - 1)
+            if g is None:
+                raise stream.error(pos, f"expected a GUID like <3D82AB43-62DA-11CF-AB39-0020AF71E433>, "
+                                        f"found {data[pos:min(stop, pos + 60)]!r}")
+            tokens.append((GUID, g.group(1).decode().upper(), pos))
+        elif kind == "punct":
+            tokens.append((_PUNCT[data[pos]], None, pos))
+        else:
+            break
+        pos = stop
+    _fill_numbers(data, tokens, spans, stream)
+    return stream
+
+
+def _fill_numbers(data, tokens, spans, stream):
+    order = list(spans)
+    runs = [data[s:e] for s, e in spans.values()]
+    try:
+        arrays = numbers.parse_runs(runs)
+    except numbers.BadNumber as bad:
+        offset = spans[order[bad.run]][0] + bad.offset
+        text = bad.text[:40].decode("latin-1")
+        raise stream.error(offset, f"expected a number, found '{text}'") from None
+    for index, values in zip(order, arrays):
+        tokens[index] = (NUMBERS, values, tokens[index][2])
+
+    def locate(index: int, k: int) -> int:
+        s, e = spans[index]
+        offsets = numbers.word_offsets(data[s:e])
+        return s + offsets[min(k, len(offsets) - 1)]
+
+    stream.locate = locate
+
+
+def _unexpected(data: bytes, pos: int) -> str:
+    c = data[pos:pos + 1]
+    if c == b'"':
+        return "unterminated string: expected a closing '\"'"
+    if c == b"<":
+        return "unterminated GUID: expected '>'"
+    return f"expected a name, number, string, GUID or one of {{ }} [ ] ; , found {c!r}"

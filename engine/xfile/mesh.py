@@ -1,0 +1,198 @@
+"""Mesh objects -> Mesh: arrays, index checks, fan triangulation, the mesh's child objects.
+
+Members are read by position, not name, so a file that declares the standard templates with
+other member names still loads. Index policy: a face, normal-face, colour, material or
+duplication index out of range is an XFileError naming the object and the element; a
+SkinWeights vertex index out of range is a warning and that weight is dropped.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .errors import XFileError, warn
+from .model import Mesh, SkinHeader, SkinWeights, VertexElement
+from .tree import DataObject
+from .vertex_data import decode_decl, decode_fvf
+
+
+def fail(ctx, obj: DataObject, message: str) -> XFileError:
+    label = f"{obj.type} '{obj.name}'" if obj.name else obj.type
+    return XFileError(ctx.source, obj.position, f"{label}: {message}")
+
+
+def members(ctx, obj: DataObject, count: int) -> list:
+    values = list(obj.values.values())
+    if len(values) < count:
+        raise fail(ctx, obj, f"expected {count} members, its template declares {len(values)}")
+    return values
+
+
+def numbers(ctx, obj, value, shape: tuple, what: str) -> np.ndarray:
+    """A member that must be a numeric array of ``shape`` (-1: any length)."""
+    if not isinstance(value, np.ndarray) or value.ndim != len(shape) or any(
+            want not in (-1, got) for want, got in zip(shape, value.shape)):
+        got = value.shape if isinstance(value, np.ndarray) else type(value).__name__
+        raise fail(ctx, obj, f"{what}: expected numbers shaped {shape}, found {got}")
+    return value
+
+
+def faces(ctx, obj, value, what: str):
+    """A MeshFace array (dict of two columns) -> (sizes, flat indices)."""
+    cols = list(value.values()) if isinstance(value, dict) else []
+    if len(cols) != 2:
+        raise fail(ctx, obj, f"{what}: expected MeshFace records (a count and its indices)")
+    sizes = numbers(ctx, obj, cols[0], (-1,), what).astype(np.uint32)
+    return sizes, numbers(ctx, obj, cols[1], (-1,), what).astype(np.uint32)
+
+
+def check_indices(ctx, obj, indices: np.ndarray, limit: int, what: str, of: str) -> None:
+    if len(indices) and int(indices.max()) >= limit:
+        e = int(np.argmax(indices >= limit))
+        raise fail(ctx, obj, f"{what}[{e}] = {int(indices[e])} is out of range: there are "
+                   f"{limit} {of}")
+
+
+def triangulate(sizes: np.ndarray, flat: np.ndarray):
+    """Fan triangulation of polygons: (T, 3) indices and the polygon of each triangle."""
+    sizes = sizes.astype(np.int64)
+    per = np.maximum(sizes - 2, 0)
+    total = int(per.sum())
+    face = np.repeat(np.arange(len(sizes)), per)
+    starts = np.cumsum(sizes) - sizes
+    j = np.arange(total) - np.repeat(np.cumsum(per) - per, per) + 1
+    base = starts[face]
+    tris = np.stack([flat[base], flat[base + j], flat[base + j + 1]], axis=1) if total else \
+        np.zeros((0, 3), np.uint32)
+    return tris.astype(np.uint32), face.astype(np.uint32)
+
+
+def build_mesh(ctx, obj: DataObject, frame: str | None) -> Mesh:
+    v = members(ctx, obj, 4)
+    positions = numbers(ctx, obj, v[1], (-1, 3), "vertices").astype(np.float32)
+    sizes, flat = faces(ctx, obj, v[3], "faces")
+    check_indices(ctx, obj, flat, len(positions), "face vertex index", "vertices")
+    tris, tri_faces = triangulate(sizes, flat)
+    mesh = Mesh(obj.name, frame, positions, sizes, flat, tris, tri_faces, obj.position)
+    for part in obj.parts:
+        child = ctx.resolve(part, obj)
+        handler = _PARTS.get(child.kind)
+        if handler is not None:
+            handler(ctx, child, mesh)
+    return mesh
+
+
+def _normals(ctx, obj, mesh):
+    v = members(ctx, obj, 4)
+    normals = numbers(ctx, obj, v[1], (-1, 3), "normals").astype(np.float32)
+    sizes, flat = faces(ctx, obj, v[3], "faceNormals")
+    if len(sizes) != len(mesh.face_sizes) or not np.array_equal(sizes, mesh.face_sizes):
+        bad = _first_mismatch(sizes, mesh.face_sizes)
+        raise fail(ctx, obj, f"normal faces must match the mesh's {len(mesh.face_sizes)} faces "
+                   f"corner for corner; they differ at face {bad}")
+    check_indices(ctx, obj, flat, len(normals), "normal index", "normals")
+    mesh.normals, mesh.normal_indices = normals, flat
+
+
+def _first_mismatch(a, b) -> int:
+    n = min(len(a), len(b))
+    diff = np.flatnonzero(a[:n] != b[:n])
+    return int(diff[0]) if len(diff) else n
+
+
+def _texcoords(ctx, obj, mesh):
+    coords = numbers(ctx, obj, members(ctx, obj, 2)[1], (-1, 2), "textureCoords")
+    if len(coords) != len(mesh.positions):
+        raise fail(ctx, obj, f"{len(coords)} texture coordinates for {len(mesh.positions)} vertices")
+    mesh.texcoords = coords.astype(np.float32)
+
+
+def _colors(ctx, obj, mesh):
+    cols = members(ctx, obj, 2)[1]
+    parts = list(cols.values()) if isinstance(cols, dict) else []
+    if len(parts) != 2:
+        raise fail(ctx, obj, "vertexColors: expected IndexedColor records (index, RGBA)")
+    index = numbers(ctx, obj, parts[0], (-1,), "vertexColors.index")
+    rgba = numbers(ctx, obj, parts[1], (-1, 4), "vertexColors.indexColor")
+    check_indices(ctx, obj, index, len(mesh.positions), "vertex color index", "vertices")
+    colors = np.ones((len(mesh.positions), 4), np.float32)
+    colors[index] = rgba
+    mesh.colors, mesh.color_count = colors, len(index)
+
+
+def _material_list(ctx, obj, mesh):
+    v = members(ctx, obj, 3)
+    count, ids = int(v[0]), numbers(ctx, obj, v[2], (-1,), "faceIndexes").astype(np.uint32)
+    parts = [ctx.resolve(p, obj) for p in obj.parts]
+    materials = [ctx.material(p) for p in parts if p.kind == "Material"]
+    nfaces = len(mesh.face_sizes)
+    if len(materials) > count:
+        raise fail(ctx, obj, f"{len(materials)} materials, but nMaterials says {count}")
+    if len(ids) > nfaces:
+        raise fail(ctx, obj, f"{len(ids)} face material indices for {nfaces} faces")
+    check_indices(ctx, obj, ids, count, "face material index", "materials")
+    if count == 0:
+        return
+    if len(ids) < nfaces:
+        if len(ids) > 1:  # one index meaning "every face" is common; anything else is odd
+            warn(f"{ctx.source}:{obj.position}: {len(ids)} face material indices for {nfaces} "
+                 "faces; the last one is repeated")
+        fill = ids[-1] if len(ids) else 0
+        ids = np.concatenate([ids, np.full(nfaces - len(ids), fill, np.uint32)])
+    if len(materials) < count:
+        warn(f"{ctx.source}:{obj.position}: nMaterials is {count} but {len(materials)} "
+             "materials follow; the rest use a default white material")
+        materials += [ctx.default_material() for _ in range(count - len(materials))]
+    mesh.material_ids, mesh.materials = ids, materials
+
+
+def _skin_header(ctx, obj, mesh):
+    v = members(ctx, obj, 3)
+    mesh.skin_header = SkinHeader(int(v[0]), int(v[1]), int(v[2]))
+
+
+def _skin_weights(ctx, obj, mesh):
+    v = members(ctx, obj, 5)
+    bone = v[0] if isinstance(v[0], str) else ""
+    index = numbers(ctx, obj, v[2], (-1,), "vertexIndices").astype(np.uint32)
+    weights = numbers(ctx, obj, v[3], (-1,), "weights").astype(np.float32)
+    offset = numbers(ctx, obj, v[4], (16,), "matrixOffset").astype(np.float64).reshape(4, 4)
+    bad = index >= len(mesh.positions)
+    if bad.any():
+        warn(f"{ctx.source}:{obj.position}: SkinWeights '{bone}': {int(bad.sum())} vertex "
+             f"indices out of range 0..{len(mesh.positions) - 1} (first {int(index[bad][0])}); "
+             "their weights are dropped")
+        index, weights = index[~bad], weights[~bad]
+    mesh.skin_weights.append(SkinWeights(bone, index, weights, offset))
+
+
+def _duplicates(ctx, obj, mesh):
+    v = members(ctx, obj, 3)
+    index = numbers(ctx, obj, v[2], (-1,), "indices").astype(np.uint32)
+    if len(index) != len(mesh.positions):
+        raise fail(ctx, obj, f"{len(index)} indices for {len(mesh.positions)} vertices")
+    check_indices(ctx, obj, index, len(mesh.positions), "index", "vertices")
+    mesh.duplicates, mesh.original_vertices = index, int(v[1])
+
+
+def _decl(ctx, obj, mesh):
+    v = members(ctx, obj, 4)
+    elements = numbers(ctx, obj, v[1], (-1, 4), "Elements")
+    data = numbers(ctx, obj, v[3], (-1,), "data").astype(np.uint32)
+    mesh.vertex_elements = [VertexElement(*e) for e in elements.tolist()]
+    mesh.attributes.update(decode_decl(elements, data, len(mesh.positions),
+                                       lambda m: fail(ctx, obj, m)))
+
+
+def _fvf(ctx, obj, mesh):
+    v = members(ctx, obj, 3)
+    data = numbers(ctx, obj, v[2], (-1,), "data").astype(np.uint32)
+    mesh.attributes.update(decode_fvf(int(v[0]), data, len(mesh.positions),
+                                      lambda m: fail(ctx, obj, m)))
+
+
+_PARTS = {
+    "MeshNormals": _normals, "MeshTextureCoords": _texcoords, "MeshVertexColors": _colors,
+    "MeshMaterialList": _material_list, "XSkinMeshHeader": _skin_header,
+    "SkinWeights": _skin_weights, "VertexDuplicationIndices": _duplicates, "DeclData": _decl,
+    "FVFData": _fvf,
+}

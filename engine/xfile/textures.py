@@ -1,0 +1,87 @@
+"""Texture names -> files -> RGBA arrays, with a visible fallback.
+
+Names come as exporters wrote them: ``C:\\code\\...\\bottom.tga``, ``tiny\\Tiny_skin.dds``,
+``.\\test.png``, ``LobbyYPos.jpg`` for ``lobbyypos.JPG``. They are looked up relative to the
+.x file's folder, path components matched case-insensitively, ``\\`` and ``/`` alike; when the
+full path is not there, shorter and shorter tails of it are tried, down to the bare file name
+(the usual case: an absolute path from the artist's machine, the texture next to the file).
+
+A texture that is not found gives one XFileWarning (Python ``warnings``) naming it when the file
+is loaded, and ``read_texture`` returns the fallback: a magenta/black checker nobody mistakes
+for a real texture. A texture file Pillow cannot read warns the same way when read.
+"""
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+
+import numpy as np
+
+from .errors import warn
+
+FALLBACK_SIZE = 64
+_CHECKER = 8  # pixels per checker square
+
+
+def resolve(name: str, base_dir: Path | None) -> Path | None:
+    if not name or base_dir is None:
+        return None
+    parts = [p for p in re.split(r"[\\/]+", name) if p not in ("", ".")]
+    if parts and re.fullmatch(r"[A-Za-z]:", parts[0]):
+        parts = parts[1:]  # a Windows drive
+    listings: dict[Path, dict[str, str]] = {}
+    for first in range(len(parts)):
+        found = _find(Path(base_dir), parts[first:], listings)
+        if found is not None:
+            return found
+    return None
+
+
+def _find(base: Path, parts: list[str], listings: dict) -> Path | None:
+    here = base
+    for part in parts:
+        if part == "..":
+            here = here.parent
+            continue
+        if not (here / part).exists():
+            if here not in listings:
+                try:
+                    listings[here] = {e.lower(): e for e in os.listdir(here)}
+                except OSError:
+                    listings[here] = {}
+            part = listings[here].get(part.lower())
+            if part is None:
+                return None
+        here = here / part
+    return here if here.is_file() else None
+
+
+def fallback_texture() -> np.ndarray:
+    """(64, 64, 4) uint8 magenta/black checker."""
+    ij = np.indices((FALLBACK_SIZE, FALLBACK_SIZE)) // _CHECKER
+    magenta = ((ij[0] + ij[1]) % 2 == 0)
+    rgba = np.zeros((FALLBACK_SIZE, FALLBACK_SIZE, 4), np.uint8)
+    rgba[magenta] = (255, 0, 255, 255)
+    rgba[~magenta] = (0, 0, 0, 255)
+    return rgba
+
+
+def warn_missing(name: str, source: str, base_dir: Path | None) -> None:
+    where = f"next to {source}" if base_dir is not None else "(no folder to look in: loaded from bytes)"
+    warn(f"{source}: texture '{name}' not found {where}; using the fallback checker")
+
+
+def read_texture(ref) -> np.ndarray:
+    """RGBA uint8 (H, W, 4) pixels of a TextureRef (or path); the fallback when it is missing."""
+    path = getattr(ref, "resolved", ref)
+    if path is None:
+        return fallback_texture()
+    from PIL import Image
+
+    try:
+        with Image.open(path) as image:
+            return np.array(image.convert("RGBA"))
+    except (OSError, ValueError, Image.DecompressionBombError) as exc:
+        warn(f"{path}: cannot read texture ({exc}); using the fallback checker")
+        return fallback_texture()

@@ -1,0 +1,58 @@
+"""The bulk number parser gives exactly what float() gives, for every form exporters write."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from engine.xfile.numbers import BadNumber, parse_runs
+
+FORMS = [lambda x: f"{x:f}", lambda x: f"{x:.3f}", lambda x: repr(x), lambda x: f"{x:g}",
+         lambda x: f"{x:.9g}", lambda x: f"{x:+f}", lambda x: str(int(x)),
+         lambda x: f"{x:.2f}".replace("0.", ".", 1), lambda x: f"{int(x)}."]
+SEPARATORS = st.sampled_from([";", ",", ";,", ";;", ";;;", " ", "\n", "\r\n", ";\n ", ",\t", " ; "])
+
+
+@st.composite
+def runs(draw):
+    out, expected = [], []
+    for _ in range(draw(st.integers(1, 4))):
+        words = []
+        for _ in range(draw(st.integers(1, 30))):
+            x = draw(st.floats(-1e6, 1e6, allow_nan=False) | st.integers(0, 2 ** 32).map(float))
+            words.append(draw(st.sampled_from(FORMS))(x))
+        seps = [draw(SEPARATORS) for _ in words]
+        out.append("".join(w + s for w, s in zip(words, seps)).encode())
+        expected.append([float(w) for w in words])
+    return out, expected
+
+
+@settings(max_examples=300, deadline=None)
+@given(runs())
+def test_bulk_parse_equals_float(case):
+    raw, expected = case
+    got = parse_runs(raw)
+    assert [g.tolist() for g in got] == expected
+    for g, e in zip(got, expected):  # signs of zero too
+        assert [math.copysign(1, v) for v in g] == [math.copysign(1, v) for v in e]
+
+
+def test_fast_path_edge_cases():
+    (values,) = parse_runs([b"-0.000000;0.5;-.25;+3;7.;-0;123456789012345;1.000001"])
+    assert values.tolist() == [-0.0, 0.5, -0.25, 3, 7, -0.0, 123456789012345, 1.000001]
+    assert np.signbit(values[0]) and np.signbit(values[5])
+    (long,) = parse_runs([b"12345678901234567890.5 0.1234567890123456789"])  # the careful path
+    assert long.tolist() == [12345678901234567890.5, 0.1234567890123456789]
+
+
+def test_bad_numbers_are_located():
+    for run, offset, text in ((b"1;2;1.2.3;", 4, b"1.2.3"), (b"1, -, 2", 3, b"-"),
+                              (b"5-5;", 0, b"5-5"), (b"1e;", 0, b"1e")):
+        try:
+            parse_runs([b"1;", run])
+        except BadNumber as bad:
+            assert (bad.run, bad.offset, bad.text) == (1, offset, text)
+        else:
+            raise AssertionError(run)
