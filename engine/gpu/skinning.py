@@ -1,0 +1,394 @@
+"""GPU skinning: the SDK sample's methods on WebGPU, checked against engine.skin.software.
+
+VERTEX_SHADER  the forward pass's SKINNED variant skins in the vertex stage from a second vertex
+               buffer (4 bone indices + 4 weights) and the palette, a storage buffer in group
+               layouts.GROUP_SKIN: any number of bones, not D3D9's 26-matrix constant limit.
+COMPUTE        a compute pass pre-skins into an output vertex buffer in the ordinary 32-byte
+               layout, which the unchanged forward pipeline (and mirror, shadow, ... passes) then
+               draws: a character seen several times is skinned once per frame.
+SOFTWARE       the NumPy reference's result written into that same output buffer.
+
+Every GPU object is made at load time; a frame writes the palette (one queue.write_buffer into
+an existing buffer), dispatches and draws. Both GPU methods call skin_vertex() from
+shaders/common/skinning.wgsl, so they draw the same pixels; read_back_vertex_shader() and
+read_back_compute() return what each method computed, for checks against the CPU reference.
+"""
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from enum import Enum
+
+import numpy as np
+import wgpu
+
+from engine import renderstate
+from engine.drawlist import MeshData
+from engine.gpu import layouts
+from engine.passes.forward import DEPTH_FORMAT, RENDER_ENTRIES, ForwardPass, SceneGpu, ViewUniforms
+from engine.renderstate import RenderState
+
+COMPUTE_SHADER = "passes/skin_compute.wgsl"
+READBACK_SHADER = "passes/skin_readback.wgsl"
+READBACK_WIDTH = 256  # readback target width in pixels (one vertex per pixel); 256*16 B rows
+MAX_DISPATCH = 65535  # WebGPU's default maxComputeWorkgroupsPerDimension
+
+
+class SkinMethod(str, Enum):
+    SOFTWARE = "software"
+    VERTEX_SHADER = "vertex-shader"
+    COMPUTE = "compute"
+
+
+_STORAGE_RO = {"type": "read-only-storage"}
+PALETTE_ENTRIES = [
+    {"binding": layouts.BINDING_PALETTE, "visibility": wgpu.ShaderStage.VERTEX, "buffer": _STORAGE_RO},
+]
+COMPUTE_ENTRIES = [
+    {"binding": layouts.BINDING_PALETTE, "visibility": wgpu.ShaderStage.COMPUTE, "buffer": _STORAGE_RO},
+    {"binding": layouts.BINDING_SKIN_SOURCE, "visibility": wgpu.ShaderStage.COMPUTE, "buffer": _STORAGE_RO},
+    {"binding": layouts.BINDING_SKIN_INFLUENCES, "visibility": wgpu.ShaderStage.COMPUTE, "buffer": _STORAGE_RO},
+    {"binding": layouts.BINDING_SKIN_OUTPUT, "visibility": wgpu.ShaderStage.COMPUTE,
+     "buffer": {"type": "storage"}},
+]
+
+
+def _layout(ctx, key: str, entries):
+    return ctx.pipelines.bind_group_layout(key, entries)
+
+
+def _padded(ctx, groups: dict[int, object]) -> list:
+    """Bind group layouts 0..max with an empty layout in the unused slots (never bound)."""
+    empty = _layout(ctx, "empty", [])
+    return [groups.get(i, empty) for i in range(max(groups) + 1)]
+
+
+class _SkinGeometry:
+    """What every character of one skinned mesh shares: bind-pose vertices, influences, indices."""
+
+    def __init__(self, ctx, mesh: MeshData, bone_indices, weights, bone_count: int):
+        bones = np.ascontiguousarray(bone_indices, np.uint32)
+        w = np.ascontiguousarray(weights, np.float32)
+        n = len(mesh.positions)
+        if bones.shape != (n, 4) or w.shape != (n, 4):
+            raise ValueError(f"skinned mesh {mesh.name!r}: bone indices {bones.shape} and weights "
+                             f"{w.shape} must both be ({n}, 4)")
+        if bone_count < 1:
+            raise ValueError(f"skinned mesh {mesh.name!r}: bone_count must be >= 1, got {bone_count}")
+        if n > MAX_DISPATCH * layouts.SKIN_WORKGROUP_SIZE:
+            raise ValueError(f"skinned mesh {mesh.name!r}: {n} vertices, more than one dispatch skins")
+        if n and int(bones.max()) >= bone_count:
+            raise ValueError(f"skinned mesh {mesh.name!r}: bone index {int(bones.max())} "
+                             f"out of range for {bone_count} bones")
+        self.mesh = mesh
+        self.bone_count = int(bone_count)
+        self.vertex_count = n
+        self.influences = np.zeros(max(1, n), layouts.SKIN_INFLUENCE)
+        self.influences["bones"][:n] = bones
+        self.influences["weights"][:n] = w
+        self._build(ctx)
+        ctx.on_rebuild(self)
+
+    def rebuild(self, ctx) -> None:
+        self._build(ctx)
+
+    def _build(self, ctx) -> None:
+        device, mesh = ctx.device, self.mesh
+        vertices = mesh.interleaved() if self.vertex_count else np.zeros((1, 8), np.float32)
+        # STORAGE too: the compute method reads the bind pose and the influences from these
+        usage = wgpu.BufferUsage.VERTEX | wgpu.BufferUsage.STORAGE
+        self.vertex_buffer = device.create_buffer_with_data(
+            label=f"{mesh.name}-skin-vb", data=vertices.tobytes(), usage=usage)
+        self.influence_buffer = device.create_buffer_with_data(
+            label=f"{mesh.name}-influences", data=self.influences.tobytes(), usage=usage)
+        idx = mesh.indices if mesh.indices.size else np.zeros(3, np.uint32)
+        self.index_buffer = device.create_buffer_with_data(
+            label=f"{mesh.name}-skin-ib", data=idx.tobytes(), usage=wgpu.BufferUsage.INDEX)
+        self.index_count = int(mesh.indices.size)
+
+
+class SkinnedMeshGpu:
+    """One skinned character: shared mesh buffers plus its own palette and skinned output.
+
+    bone_indices (V, 4) uint32 and weights (V, 4) float32 as engine.skin.Skin holds them; the
+    palette is (bone_count, 4, 4) float32 D3DX matrices (bone = offset x combined).
+    `instance()` makes another character of the same mesh without copying its vertex data.
+    """
+
+    def __init__(self, ctx, mesh: MeshData, bone_indices, weights, bone_count: int, *,
+                 _geometry: _SkinGeometry | None = None):
+        self.ctx = ctx
+        self.geometry = _geometry or _SkinGeometry(ctx, mesh, bone_indices, weights, bone_count)
+        g = self.geometry
+        self.vertex_count, self.index_count, self.bone_count = g.vertex_count, g.index_count, g.bone_count
+        self.workgroups = (g.vertex_count + layouts.SKIN_WORKGROUP_SIZE - 1) // layouts.SKIN_WORKGROUP_SIZE
+        # the last palette, kept so a device rebuild restores the pose; starts in bind pose
+        self._palette = np.tile(np.eye(4, dtype=np.float32), (g.bone_count, 1, 1))
+        self._software = None  # (V, 8) staging for SOFTWARE uploads, made on first use
+        self._build(ctx)
+        ctx.on_rebuild(self)
+
+    @classmethod
+    def from_skin(cls, ctx, mesh: MeshData, skin) -> SkinnedMeshGpu:
+        """From an engine.skin.Skin (indices, weights, bone_names)."""
+        return cls(ctx, mesh, skin.indices, skin.weights, len(skin.bone_names))
+
+    def instance(self) -> SkinnedMeshGpu:
+        """Another character of this mesh: own palette and output, shared vertex data."""
+        return SkinnedMeshGpu(self.ctx, self.geometry.mesh, None, None, self.bone_count, _geometry=self.geometry)
+
+    def rebuild(self, ctx) -> None:
+        self._build(ctx)
+
+    def _build(self, ctx) -> None:
+        device, g = ctx.device, self.geometry
+        name = g.mesh.name
+        self.palette_buffer = device.create_buffer(
+            label=f"{name}-palette", size=self._palette.nbytes,
+            usage=wgpu.BufferUsage.STORAGE | wgpu.BufferUsage.COPY_DST)
+        ctx.queue.write_buffer(self.palette_buffer, 0, self._palette)
+        # COPY_DST for SOFTWARE uploads, COPY_SRC for read-back checks
+        self.output_buffer = device.create_buffer(
+            label=f"{name}-skinned-vb", size=g.vertex_buffer.size,
+            usage=(wgpu.BufferUsage.STORAGE | wgpu.BufferUsage.VERTEX
+                   | wgpu.BufferUsage.COPY_SRC | wgpu.BufferUsage.COPY_DST))
+        self.palette_group = device.create_bind_group(
+            label=f"{name}-palette", layout=_layout(ctx, "skin-palette", PALETTE_ENTRIES),
+            entries=[{"binding": layouts.BINDING_PALETTE, "resource": {"buffer": self.palette_buffer}}])
+        self.compute_group = device.create_bind_group(
+            label=f"{name}-skin-compute", layout=_layout(ctx, "skin-compute", COMPUTE_ENTRIES), entries=[
+                {"binding": layouts.BINDING_PALETTE, "resource": {"buffer": self.palette_buffer}},
+                {"binding": layouts.BINDING_SKIN_SOURCE, "resource": {"buffer": g.vertex_buffer}},
+                {"binding": layouts.BINDING_SKIN_INFLUENCES, "resource": {"buffer": g.influence_buffer}},
+                {"binding": layouts.BINDING_SKIN_OUTPUT, "resource": {"buffer": self.output_buffer}},
+            ])
+
+    # --- per frame ----------------------------------------------------------------------------
+    def upload_palette(self, palette) -> None:
+        """This frame's (bone_count, 4, 4) palette: one write into the existing buffer."""
+        pal = np.asarray(palette)
+        if pal.shape != self._palette.shape:
+            raise ValueError(f"palette shape {pal.shape}, expected {self._palette.shape}")
+        np.copyto(self._palette, pal)
+        self.ctx.queue.write_buffer(self.palette_buffer, 0, self._palette)
+
+    def upload_software(self, positions, normals) -> None:
+        """SOFTWARE: CPU-skinned (V, 3) positions and normals into the output vertex buffer."""
+        if self._software is None:
+            self._software = self.geometry.mesh.interleaved().copy()  # keeps the uvs
+        self._software[:, 0:3] = positions
+        self._software[:, 3:6] = normals
+        self.ctx.queue.write_buffer(self.output_buffer, 0, self._software)
+
+    def dispatch(self, cpass) -> None:
+        """COMPUTE: skin into output_buffer, inside a compute pass (e.g. a render-graph one)."""
+        cpass.set_pipeline(skin_compute_pipeline(self.ctx))
+        self.dispatch_bound(cpass)
+
+    def dispatch_bound(self, cpass) -> None:
+        """dispatch() without setting the pipeline: after skin_compute_pipeline() is set."""
+        if self.workgroups:
+            cpass.set_bind_group(layouts.GROUP_SKIN, self.compute_group)
+            cpass.dispatch_workgroups(self.workgroups)
+
+
+def dispatch_all(cpass, meshes: Sequence[SkinnedMeshGpu]) -> None:
+    """COMPUTE for many characters in one compute pass: the pipeline is set once."""
+    if meshes:
+        cpass.set_pipeline(skin_compute_pipeline(meshes[0].ctx))
+        for m in meshes:
+            m.dispatch_bound(cpass)
+
+
+def skin_compute_pipeline(ctx):
+    """The pre-skinning compute pipeline (cached; the PipelineCache holds any pipeline kind)."""
+    key = ("skin-compute", layouts.SKIN_WORKGROUP_SIZE)
+
+    def make(device):
+        module = ctx.shaders.get(COMPUTE_SHADER, {"WORKGROUP_SIZE": layouts.SKIN_WORKGROUP_SIZE})
+        layout = device.create_pipeline_layout(
+            label="skin-compute",
+            bind_group_layouts=_padded(ctx, {layouts.GROUP_SKIN: _layout(ctx, "skin-compute", COMPUTE_ENTRIES)}))
+        return device.create_compute_pipeline(label="skin-compute", layout=layout,
+                                              compute={"module": module, "entry_point": "cs_main"})
+
+    return ctx.pipelines.render_pipeline(key, make)
+
+
+def forward_defines(state: RenderState) -> dict[str, object]:
+    """forward.wgsl's variant defines for `state`, as ForwardPass.pipeline derives them."""
+    defines = renderstate.shader_defines(state)
+    if defines.get("FOG_MODE", "none") != "none":
+        defines["FOG"] = 1
+    return defines
+
+
+@dataclass(frozen=True)
+class SkinnedDraw:
+    """A character in a SceneGpu: its material, and the object slot holding its world matrix."""
+
+    mesh: SkinnedMeshGpu
+    material: int  # index into scene_gpu.material_groups
+    object: int  # first_instance: index into the scene's per-object storage (its DrawList instance)
+
+
+class SkinnedForwardPass(ForwardPass):
+    """The forward pass (same render states, uniforms, bundles) over skinned characters.
+
+    Each character's world matrix and material are a DrawList instance (`SkinnedDraw.object`);
+    the scene's own ForwardPass should skip those instances. VERTEX_SHADER draws through
+    forward.wgsl's SKINNED variant; COMPUTE and SOFTWARE draw each character's output_buffer
+    through the unchanged forward pipeline, after `dispatch(cpass)` (COMPUTE: once per frame for
+    every view) or each mesh's upload_software() (SOFTWARE). Setting `method` re-records the
+    bundles on the next draw (the pipeline changes), nothing else.
+    """
+
+    def __init__(self, scene_gpu: SceneGpu, draws: Sequence[SkinnedDraw], color_format: str,
+                 depth_format: str = DEPTH_FORMAT, sample_count: int = 1, state: RenderState | None = None,
+                 method: SkinMethod = SkinMethod.VERTEX_SHADER):
+        self.method = SkinMethod(method)
+        self.draws = sorted(draws, key=lambda d: d.material)
+        super().__init__(scene_gpu, color_format, depth_format, sample_count, state=state)
+
+    def pipeline(self):
+        if self.method is not SkinMethod.VERTEX_SHADER:
+            return super().pipeline()
+        args = (self.state, self.color_format, self.depth_format, self.sample_count)
+        key = ("forward-skinned", renderstate.pipeline_key(*args, features=self.features))
+        ctx = self.sg.ctx
+
+        def make(device):
+            parts = renderstate.pipeline_descriptor_parts(*args, features=self.features)
+            module = ctx.shaders.get("passes/forward.wgsl", forward_defines(self.state) | {"SKINNED": 1})
+            groups = {layouts.GROUP_FRAME: self.sg.frame_layout, layouts.GROUP_MATERIAL: self.sg.material_layout,
+                      layouts.GROUP_RENDER: _layout(ctx, "render-params", RENDER_ENTRIES),
+                      layouts.GROUP_SKIN: _layout(ctx, "skin-palette", PALETTE_ENTRIES)}
+            return device.create_render_pipeline(
+                label="forward-skinned",
+                layout=device.create_pipeline_layout(label="forward-skinned", bind_group_layouts=_padded(ctx, groups)),
+                vertex={"module": module, "entry_point": "vs_main",
+                        "buffers": [layouts.VERTEX_LAYOUT, layouts.SKIN_VERTEX_LAYOUT]},
+                primitive=parts["primitive"], depth_stencil=parts["depth_stencil"],
+                multisample=parts["multisample"],
+                fragment={"module": module, "entry_point": "fs_main", "targets": [parts["color_target"]]},
+            )
+
+        return ctx.pipelines.render_pipeline(key, make)
+
+    def dispatch(self, cpass) -> None:
+        """COMPUTE: skin every character once for this frame (nothing for the other methods)."""
+        if self.method is SkinMethod.COMPUTE:
+            dispatch_all(cpass, [d.mesh for d in self.draws])
+
+    def encode(self, rpass, view: ViewUniforms) -> None:
+        """The draw loop (into a render pass or a bundle encoder), one draw per character."""
+        skin_in_vs = self.method is SkinMethod.VERTEX_SHADER
+        rpass.set_pipeline(self.pipeline())
+        rpass.set_bind_group(layouts.GROUP_FRAME, view.group)
+        rpass.set_bind_group(layouts.GROUP_RENDER, self._params_group)
+        mat = None
+        for d in self.draws:
+            if d.material != mat:
+                rpass.set_bind_group(layouts.GROUP_MATERIAL, self.sg.material_groups[d.material])
+                mat = d.material
+            g = d.mesh.geometry
+            if skin_in_vs:
+                rpass.set_bind_group(layouts.GROUP_SKIN, d.mesh.palette_group)
+                rpass.set_vertex_buffer(0, g.vertex_buffer)
+                rpass.set_vertex_buffer(1, g.influence_buffer)
+            else:
+                rpass.set_vertex_buffer(0, d.mesh.output_buffer)
+            rpass.set_index_buffer(g.index_buffer, wgpu.IndexFormat.uint32)
+            if g.index_count:
+                rpass.draw_indexed(g.index_count, 1, 0, 0, d.object)
+
+
+# --- read-back checks (tests, docs): not for the frame loop; each call makes its own objects -----
+def _map_read(ctx, src, size: int) -> np.ndarray:
+    device = ctx.device
+    staging = device.create_buffer(size=size, usage=wgpu.BufferUsage.COPY_DST | wgpu.BufferUsage.MAP_READ)
+    enc = device.create_command_encoder(label="skin-readback")
+    enc.copy_buffer_to_buffer(src, 0, staging, 0, size)
+    ctx.queue.submit([enc.finish()])
+    staging.map_sync(wgpu.MapMode.READ)
+    try:
+        return np.frombuffer(staging.read_mapped(copy=False), np.float32).copy()
+    finally:
+        staging.unmap()
+        staging.destroy()
+
+
+def read_back_output(mesh: SkinnedMeshGpu) -> np.ndarray:
+    """(V, 8) float32: the output vertex buffer as it is now (position, normal, uv)."""
+    if not mesh.vertex_count:
+        return np.zeros((0, 8), np.float32)
+    return _map_read(mesh.ctx, mesh.output_buffer, mesh.vertex_count * layouts.VERTEX_STRIDE).reshape(-1, 8)
+
+
+def read_back_compute(mesh: SkinnedMeshGpu) -> tuple[np.ndarray, np.ndarray]:
+    """Run the COMPUTE method once with the current palette; its skinned (positions, normals)."""
+    enc = mesh.ctx.device.create_command_encoder(label="skin-compute-check")
+    cpass = enc.begin_compute_pass(label="skin-compute-check")
+    mesh.dispatch(cpass)
+    cpass.end()
+    mesh.ctx.queue.submit([enc.finish()])
+    out = read_back_output(mesh)
+    return out[:, 0:3].copy(), out[:, 3:6].copy()
+
+
+def read_back_vertex_shader(mesh: SkinnedMeshGpu) -> tuple[np.ndarray, np.ndarray]:
+    """The VERTEX_SHADER method's skinned (positions, normals) for the current palette.
+
+    WebGPU has no transform feedback: vertex i is drawn as a point on pixel i of two rgba32float
+    targets, from the same vertex buffers and palette group as the SKINNED forward stage, by a
+    vertex stage that calls the same skin_vertex().
+    """
+    ctx, g = mesh.ctx, mesh.geometry
+    n = g.vertex_count
+    if not n:
+        return np.zeros((0, 3), np.float32), np.zeros((0, 3), np.float32)
+    device = ctx.device
+    w = READBACK_WIDTH
+    h = (n + w - 1) // w
+    fmt = wgpu.TextureFormat.rgba32float
+    key = ("skin-readback", w, h)
+
+    def make(dev):
+        module = ctx.shaders.get(READBACK_SHADER, {"WIDTH": w, "HEIGHT": h})
+        layout = dev.create_pipeline_layout(label="skin-readback", bind_group_layouts=_padded(
+            ctx, {layouts.GROUP_SKIN: _layout(ctx, "skin-palette", PALETTE_ENTRIES)}))
+        return dev.create_render_pipeline(
+            label="skin-readback", layout=layout,
+            vertex={"module": module, "entry_point": "vs_main",
+                    "buffers": [layouts.VERTEX_LAYOUT, layouts.SKIN_VERTEX_LAYOUT]},
+            primitive={"topology": "point-list"},
+            fragment={"module": module, "entry_point": "fs_main", "targets": [{"format": fmt}, {"format": fmt}]})
+
+    pipeline = ctx.pipelines.render_pipeline(key, make)
+    usage = wgpu.TextureUsage.RENDER_ATTACHMENT | wgpu.TextureUsage.COPY_SRC
+    targets = [device.create_texture(size=(w, h, 1), format=fmt, usage=usage) for _ in range(2)]
+    row = w * 16
+    staging = device.create_buffer(size=2 * row * h, usage=wgpu.BufferUsage.COPY_DST | wgpu.BufferUsage.MAP_READ)
+    enc = device.create_command_encoder(label="skin-vs-check")
+    rpass = enc.begin_render_pass(color_attachments=[
+        {"view": t.create_view(), "load_op": "clear", "store_op": "store", "clear_value": (0, 0, 0, 0)}
+        for t in targets])
+    rpass.set_pipeline(pipeline)
+    rpass.set_bind_group(layouts.GROUP_SKIN, mesh.palette_group)
+    rpass.set_vertex_buffer(0, g.vertex_buffer)
+    rpass.set_vertex_buffer(1, g.influence_buffer)
+    rpass.draw(n)
+    rpass.end()
+    for k, t in enumerate(targets):
+        enc.copy_texture_to_buffer({"texture": t}, {"buffer": staging, "offset": k * row * h, "bytes_per_row": row,
+                                                    "rows_per_image": h}, (w, h, 1))
+    ctx.queue.submit([enc.finish()])
+    staging.map_sync(wgpu.MapMode.READ)
+    try:
+        data = np.frombuffer(staging.read_mapped(copy=False), np.float32).reshape(2, w * h, 4)[:, :n, :3].copy()
+    finally:
+        staging.unmap()
+        staging.destroy()
+        for t in targets:
+            t.destroy()
+    return data[0], data[1]

@@ -1,0 +1,428 @@
+"""GPU skinning (vertex shader and compute) read back and checked against the NumPy reference."""
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+import wgpu
+import wgpu.backends.wgpu_native._api as api
+
+from engine import d3dx
+from engine.drawlist import Camera, DrawList, Light, Material, MeshData
+from engine.gpu import layouts
+from engine.gpu.skinning import (
+    SkinMethod,
+    SkinnedDraw,
+    SkinnedForwardPass,
+    SkinnedMeshGpu,
+    read_back_compute,
+    read_back_output,
+    read_back_vertex_shader,
+)
+from engine.passes.forward import DEPTH_FORMAT, SceneGpu, ViewUniforms
+from engine.renderstate import RenderState
+from engine.resources import shader_root
+from engine.scenes.primitives import orient_outward
+from engine.skin.software import skin_vertices
+from engine.targets.offscreen import OffscreenTarget
+
+TOL = 1e-4
+GPU_METHODS = {"vertex-shader": read_back_vertex_shader, "compute": read_back_compute}
+
+
+# --- meshes and poses ------------------------------------------------------------------------------
+def skinned_tube(rings: int, around: int, bones: int, length: float = 4.0, radius: float = 0.4):
+    """A capless tube along +y, D3D winding, its bones a chain of joints up the axis.
+
+    Each vertex takes up to 4 bones with weights falling off with the distance to their joints,
+    renormalised: smooth, overlapping influences like a skinned limb. -> (mesh, indices, weights).
+    """
+    y = np.linspace(0.0, length, rings)
+    a = np.linspace(0.0, 2 * np.pi, around, endpoint=False)
+    yy, aa = np.meshgrid(y, a, indexing="ij")
+    radial = np.stack([np.cos(aa), np.zeros_like(aa), np.sin(aa)], axis=-1).reshape(-1, 3)
+    pos = radial * radius + np.stack([np.zeros(yy.size), yy.ravel(), np.zeros(yy.size)], axis=1)
+    uv = np.stack([(aa / (2 * np.pi)).ravel(), (yy / length).ravel()], axis=1)
+    r, k = np.meshgrid(np.arange(rings - 1), np.arange(around), indexing="ij")
+    v00, v01 = r * around + k, r * around + (k + 1) % around
+    v10, v11 = v00 + around, v01 + around
+    tri = np.stack([v00, v10, v11, v00, v11, v01], axis=-1).reshape(-1)
+    centre = pos[tri.reshape(-1, 3)].mean(axis=1)
+    outward = centre * np.array([1.0, 0.0, 1.0])
+    idx = orient_outward(pos, tri.astype(np.uint32), outward)
+    mesh = MeshData(f"tube-{rings}x{around}", pos, radial, uv, idx)
+    joints = joint_heights(bones, length)
+    d = np.abs(pos[:, 1:2] - joints[None, :])
+    near = np.argsort(d, axis=1, kind="stable")[:, :4]
+    w = np.exp(-((np.take_along_axis(d, near, axis=1) / (length / bones)) ** 2))
+    w /= w.sum(axis=1, keepdims=True)
+    return mesh, near.astype(np.uint32), w.astype(np.float32)
+
+
+def joint_heights(bones: int, length: float) -> np.ndarray:
+    return np.linspace(0.0, length, bones, endpoint=False)
+
+
+def bend(bones: int, length: float, angle: float) -> np.ndarray:
+    """Palette of a chain bent by `angle` radians about z at every joint (combined = local x parent)."""
+    pal = np.empty((bones, 4, 4), np.float32)
+    parent = d3dx.identity()
+    for b, j in enumerate(joint_heights(bones, length)):
+        # bind pose to posed space: about the joint, then everything the parent did
+        local = d3dx.multiply(d3dx.multiply(d3dx.translation(0, -j, 0), d3dx.rotation_z(angle)),
+                              d3dx.translation(0, j, 0))
+        parent = d3dx.multiply(local, parent)
+        pal[b] = parent
+    return pal
+
+
+def random_palette(rng: np.random.Generator, bones: int) -> np.ndarray:
+    """Rigid-ish bones: a random rotation, a scale near 1 and a translation each."""
+    pal = np.empty((bones, 4, 4), np.float32)
+    for b in range(bones):
+        m = d3dx.rotation_axis(rng.normal(size=3), rng.uniform(-np.pi, np.pi))
+        m = d3dx.multiply(d3dx.scaling(*([rng.uniform(0.8, 1.25)] * 3)), m)
+        m[3, :3] = rng.uniform(-2.0, 2.0, size=3)
+        pal[b] = m
+    return pal
+
+
+def random_mesh(rng: np.random.Generator, vertices: int, bones: int):
+    pos = rng.uniform(-3.0, 3.0, size=(vertices, 3))
+    nrm = rng.normal(size=(vertices, 3))
+    nrm /= np.linalg.norm(nrm, axis=1, keepdims=True)
+    tri = rng.integers(0, vertices, size=(vertices // 3) * 3)
+    mesh = MeshData("random", pos, nrm, rng.random((vertices, 2)), tri)
+    idx = rng.integers(0, bones, size=(vertices, 4)).astype(np.uint32)
+    w = rng.random((vertices, 4)) * (rng.random((vertices, 4)) < 0.7)  # some unused slots
+    w[:, 0] += 0.05
+    w = (w / w.sum(axis=1, keepdims=True)).astype(np.float32)
+    return mesh, idx, w
+
+
+def two_bone_arm():
+    """Hand-built: three square rings at y = 0, 1, 2; the middle ring half on each bone."""
+    ring = [(-0.5, -0.5), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)]
+    pos = [(x, y, z) for y in (0.0, 1.0, 2.0) for x, z in ring]
+    nrm = [(x * 2 ** 0.5, 0.0, z * 2 ** 0.5) for _ in range(3) for x, z in ring]
+    uv = [(k / 4, y / 2) for y in (0.0, 1.0, 2.0) for k in range(4)]
+    tri = []
+    for r in range(2):
+        for k in range(4):
+            a, b = 4 * r + k, 4 * r + (k + 1) % 4
+            tri += [a, a + 4, b + 4, a, b + 4, b]
+    pos_a = np.array(pos, np.float32)
+    tri = orient_outward(pos_a, np.array(tri, np.uint32), pos_a[np.array(tri).reshape(-1, 3)].mean(1) * (1, 0, 1))
+    mesh = MeshData("arm", pos, nrm, uv, tri)
+    idx = np.array([[0, 0, 0, 0]] * 4 + [[0, 1, 0, 0]] * 4 + [[1, 0, 0, 0]] * 4, np.uint32)
+    w = np.array([[1, 0, 0, 0]] * 4 + [[0.5, 0.5, 0, 0]] * 4 + [[1, 0, 0, 0]] * 4, np.float32)
+    return mesh, idx, w
+
+
+def assert_matches_reference(got, mesh, idx, w, pal, tol=TOL):
+    ref_p, ref_n = skin_vertices(mesh.positions, mesh.normals, idx, w, pal)
+    pos, nrm = got
+    np.testing.assert_allclose(pos, ref_p, atol=tol, rtol=0)
+    length = np.linalg.norm(nrm, axis=1, keepdims=True)
+    unit = np.divide(nrm, length, out=np.zeros_like(nrm), where=length > 0)
+    np.testing.assert_allclose(unit, ref_n, atol=tol, rtol=0)
+
+
+# --- read back: each GPU method against the NumPy reference ----------------------------------------
+@pytest.mark.parametrize("method", GPU_METHODS)
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_random_palettes_match_software(gpu, method, seed):
+    rng = np.random.default_rng(seed)
+    bones = 36
+    mesh, idx, w = random_mesh(rng, 300, bones)
+    pal = random_palette(rng, bones)
+    skinned = SkinnedMeshGpu(gpu, mesh, idx, w, bones)
+    skinned.upload_palette(pal)
+    assert_matches_reference(GPU_METHODS[method](skinned), mesh, idx, w, pal)
+
+
+@pytest.mark.parametrize("method", GPU_METHODS)
+def test_hand_built_arm_bent_90_degrees(gpu, method):
+    mesh, idx, w = two_bone_arm()
+    # bone 1 turns the upper half 90 degrees about z around the elbow at y = 1; bone 0 stays
+    pal = np.stack([d3dx.identity(),
+                    d3dx.multiply(d3dx.multiply(d3dx.translation(0, -1, 0), d3dx.rotation_z(np.pi / 2)),
+                                  d3dx.translation(0, 1, 0))])
+    skinned = SkinnedMeshGpu(gpu, mesh, idx, w, 2)
+    skinned.upload_palette(pal)
+    pos, nrm = GPU_METHODS[method](skinned)
+    assert_matches_reference((pos, nrm), mesh, idx, w, pal)
+    # by hand, row vectors: rotation_z(90) maps (x, y) to (-y, x); the wrist ring (y = 2) lands
+    # at x = -1 around the elbow, e.g. (-0.5, 2, -0.5) -> (-1, 0.5, -0.5)
+    np.testing.assert_allclose(pos[8], (-1.0, 0.5, -0.5), atol=1e-6)
+    np.testing.assert_allclose(pos[:4], mesh.positions[:4], atol=1e-6)
+    # the elbow ring is the average of both bones: (-0.5, 1, -0.5) -> ((-0.5 + 0) / 2, (1 + 0.5) / 2)
+    np.testing.assert_allclose(pos[4], (-0.25, 0.75, -0.5), atol=1e-6)
+    np.testing.assert_allclose(nrm[8], (0.0, -(0.5 ** 0.5), -(0.5 ** 0.5)), atol=1e-6)
+
+
+@pytest.mark.parametrize("method", GPU_METHODS)
+def test_bend_poses_of_a_tube_match_software(gpu, method):
+    bones = 35
+    mesh, idx, w = skinned_tube(40, 24, bones)
+    skinned = SkinnedMeshGpu(gpu, mesh, idx, w, bones)
+    for angle in (0.05, -0.2, 0.4):
+        pal = bend(bones, 4.0, angle)
+        skinned.upload_palette(pal)
+        assert_matches_reference(GPU_METHODS[method](skinned), mesh, idx, w, pal)
+
+
+@pytest.mark.parametrize("method", GPU_METHODS)
+def test_bind_pose_gives_the_mesh(gpu, method):
+    mesh, idx, w = skinned_tube(20, 16, 35)
+    skinned = SkinnedMeshGpu(gpu, mesh, idx, w, 35)  # a new mesh starts in bind pose
+    pos, nrm = GPU_METHODS[method](skinned)
+    np.testing.assert_allclose(pos, mesh.positions, atol=1e-6, rtol=0)
+    np.testing.assert_allclose(nrm, mesh.normals, atol=1e-6, rtol=0)
+    skinned.upload_palette(np.tile(np.eye(4, dtype=np.float32), (35, 1, 1)))
+    np.testing.assert_allclose(GPU_METHODS[method](skinned)[0], mesh.positions, atol=1e-6, rtol=0)
+
+
+@pytest.mark.parametrize("method", GPU_METHODS)
+def test_300_bones(gpu, method):
+    # far past D3D9's 26 palette matrices: every bone is used and moves its vertices differently
+    rng = np.random.default_rng(300)
+    bones = 300
+    mesh, idx, w = random_mesh(rng, 1200, bones)
+    idx[:bones, 0] = np.arange(bones)
+    pal = random_palette(rng, bones)
+    skinned = SkinnedMeshGpu(gpu, mesh, idx, w, bones)
+    skinned.upload_palette(pal)
+    assert_matches_reference(GPU_METHODS[method](skinned), mesh, idx, w, pal)
+
+
+def test_both_methods_agree(gpu):
+    rng = np.random.default_rng(7)
+    mesh, idx, w = random_mesh(rng, 500, 40)
+    skinned = SkinnedMeshGpu(gpu, mesh, idx, w, 40)
+    skinned.upload_palette(random_palette(rng, 40))
+    vs, cs = read_back_vertex_shader(skinned), read_back_compute(skinned)
+    # one WGSL function (skin_vertex) in both: equal up to the compilers' instruction choice
+    np.testing.assert_allclose(vs[0], cs[0], atol=1e-6, rtol=0)
+    np.testing.assert_allclose(vs[1], cs[1], atol=1e-6, rtol=0)
+
+
+def test_compute_output_keeps_the_vertex_layout(gpu):
+    mesh, idx, w = skinned_tube(10, 8, 5)
+    skinned = SkinnedMeshGpu(gpu, mesh, idx, w, 5)
+    skinned.upload_palette(bend(5, 4.0, 0.3))
+    read_back_compute(skinned)
+    out = read_back_output(skinned)
+    assert out.shape == (mesh.positions.shape[0], layouts.VERTEX_STRIDE // 4)
+    np.testing.assert_array_equal(out[:, 6:8], mesh.uvs)  # uvs copied through untouched
+
+
+def test_unweighted_vertex_goes_to_the_origin_like_the_reference(gpu):
+    mesh, idx, w = two_bone_arm()
+    w[0] = 0.0
+    skinned = SkinnedMeshGpu(gpu, mesh, idx, w, 2)
+    skinned.upload_palette(np.stack([d3dx.translation(1, 2, 3)] * 2))
+    for read in GPU_METHODS.values():
+        pos, nrm = read(skinned)
+        assert np.array_equal(pos[0], [0, 0, 0]) and np.array_equal(nrm[0], [0, 0, 0])  # no NaN
+        np.testing.assert_allclose(pos[1], mesh.positions[1] + (1, 2, 3), atol=1e-6)
+
+
+def test_instances_share_vertex_data_but_not_the_pose(gpu):
+    mesh, idx, w = skinned_tube(10, 8, 6)
+    a = SkinnedMeshGpu(gpu, mesh, idx, w, 6)
+    b = a.instance()
+    assert b.geometry is a.geometry and b.palette_buffer is not a.palette_buffer
+    a.upload_palette(bend(6, 4.0, 0.3))
+    b.upload_palette(bend(6, 4.0, -0.3))
+    assert_matches_reference(read_back_compute(a), mesh, idx, w, bend(6, 4.0, 0.3))
+    assert_matches_reference(read_back_vertex_shader(b), mesh, idx, w, bend(6, 4.0, -0.3))
+
+
+def test_software_method_fills_the_same_output_buffer(gpu):
+    mesh, idx, w = skinned_tube(10, 8, 6)
+    skinned = SkinnedMeshGpu(gpu, mesh, idx, w, 6)
+    ref_p, ref_n = skin_vertices(mesh.positions, mesh.normals, idx, w, bend(6, 4.0, 0.2))
+    skinned.upload_software(ref_p, ref_n)
+    out = read_back_output(skinned)
+    np.testing.assert_array_equal(out[:, :3], ref_p)
+    np.testing.assert_array_equal(out[:, 3:6], ref_n)
+    np.testing.assert_array_equal(out[:, 6:], mesh.uvs)
+
+
+def test_from_skin_takes_engine_skin_fields(gpu):
+    from types import SimpleNamespace
+
+    mesh, idx, w = two_bone_arm()
+    skin = SimpleNamespace(bone_names=("upper", "lower"), indices=idx, weights=w)  # engine.skin.Skin's
+    skinned = SkinnedMeshGpu.from_skin(gpu, mesh, skin)
+    assert skinned.bone_count == 2 and skinned.vertex_count == 12
+    np.testing.assert_array_equal(skinned.geometry.influences["bones"], idx)
+
+
+def test_bad_skin_data_is_refused(gpu):
+    mesh, idx, w = two_bone_arm()
+    with pytest.raises(ValueError, match="bone index 1 out of range for 1 bones"):
+        SkinnedMeshGpu(gpu, mesh, idx, w, 1)
+    with pytest.raises(ValueError, match=r"must both be \(12, 4\)"):
+        SkinnedMeshGpu(gpu, mesh, idx[:5], w, 2)
+    skinned = SkinnedMeshGpu(gpu, mesh, idx, w, 2)
+    with pytest.raises(ValueError, match=r"palette shape \(3, 4, 4\), expected \(2, 4, 4\)"):
+        skinned.upload_palette(np.zeros((3, 4, 4), np.float32))
+
+
+def test_wgsl_bindings_match_layouts():
+    text = (shader_root() / "common" / "skinning.wgsl").read_text()
+    m = re.search(r"@group\((\d+)\)\s*@binding\((\d+)\)\s*var<storage, read> palette", text)
+    assert m and (int(m.group(1)), int(m.group(2))) == (layouts.GROUP_SKIN, layouts.BINDING_PALETTE)
+    compute = (shader_root() / "passes" / "skin_compute.wgsl").read_text()
+    found = {name: (int(g), int(b)) for g, b, name in
+             re.findall(r"@group\((\d+)\)\s*@binding\((\d+)\)\s*var<[^>]*>\s*(\w+)", compute)}
+    assert found == {"src": (layouts.GROUP_SKIN, layouts.BINDING_SKIN_SOURCE),
+                     "influences": (layouts.GROUP_SKIN, layouts.BINDING_SKIN_INFLUENCES),
+                     "dst": (layouts.GROUP_SKIN, layouts.BINDING_SKIN_OUTPUT)}
+    assert layouts.SKIN_WORKGROUP_SIZE == 64
+
+
+def test_non_skinned_forward_shader_is_unchanged_by_the_variant():
+    from engine.gpu.shaders import preprocess
+
+    plain, skinned = preprocess("passes/forward.wgsl").code, preprocess("passes/forward.wgsl", {"SKINNED": 1}).code
+    assert "palette" not in plain and "@location(3)" not in plain
+    assert "skin_vertex(" in skinned and skinned.count("fn vs_main") == 1
+
+
+# --- drawing: both methods through the forward pass ------------------------------------------------
+class Stage:
+    """One lit tube character in a SceneGpu, drawn by SkinnedForwardPass into a small target."""
+
+    W, H = 96, 96
+    BONES = 12
+
+    def __init__(self, ctx, state: RenderState | None = None):
+        self.ctx = ctx
+        mesh, idx, w = skinned_tube(30, 20, self.BONES, length=4.0, radius=0.5)
+        cam = Camera(eye=(0.0, 2.0, -7.0), at=(0.0, 2.0, 0.0))
+        scene = DrawList.place([mesh], [Material("skin", diffuse=(0.8, 0.5, 0.3, 1.0), specular=(0.4,) * 3,
+                                                 power=16.0)], [(0, 0, d3dx.rotation_y(0.3))], cam, light=Light())
+        self.scene_gpu = SceneGpu(ctx, scene)
+        self.scene_gpu.upload_objects()
+        self.view = ViewUniforms(self.scene_gpu)
+        self.view.update(cam, self.W / self.H)
+        self.skinned = SkinnedMeshGpu(ctx, mesh, idx, w, self.BONES)
+        self.target = OffscreenTarget(ctx, self.W, self.H)
+        self.depth = ctx.device.create_texture(size=(self.W, self.H, 1), format=DEPTH_FORMAT,
+                                               usage=wgpu.TextureUsage.RENDER_ATTACHMENT).create_view()
+        draws = [SkinnedDraw(self.skinned, material=0, object=0)]
+        self.passes = {m: SkinnedForwardPass(self.scene_gpu, draws, self.target.format, state=state, method=m)
+                       for m in (SkinMethod.VERTEX_SHADER, SkinMethod.COMPUTE)}
+
+    def frame(self, method: SkinMethod, palette: np.ndarray) -> None:
+        """What a renderer does per frame: palette write, compute pass, render pass, submit."""
+        fpass = self.passes[method]
+        self.skinned.upload_palette(palette)
+        enc = self.ctx.device.create_command_encoder()
+        cpass = enc.begin_compute_pass()
+        fpass.dispatch(cpass)
+        cpass.end()
+        rpass = enc.begin_render_pass(
+            color_attachments=[{"view": self.target.color_view, "load_op": "clear", "store_op": "store",
+                                "clear_value": (0.0, 0.0, 0.0, 1.0)}],
+            depth_stencil_attachment={"view": self.depth, "depth_clear_value": 1.0, "depth_load_op": "clear",
+                                      "depth_store_op": "store", "stencil_load_op": "clear",
+                                      "stencil_store_op": "store"})
+        fpass.draw(rpass, self.view)
+        rpass.end()
+        self.ctx.queue.submit([enc.finish()])
+
+    def render(self, method: SkinMethod, palette: np.ndarray) -> np.ndarray:
+        self.frame(method, palette)
+        return self.target.read()
+
+
+@pytest.fixture(scope="module")
+def stage(gpu):
+    return Stage(gpu)
+
+
+def test_vertex_shader_and_compute_images_are_identical(stage):
+    bent = bend(stage.BONES, 4.0, 0.12)
+    vs = stage.render(SkinMethod.VERTEX_SHADER, bent)
+    cs = stage.render(SkinMethod.COMPUTE, bent)
+    assert (vs[..., :3].max(axis=2) > 20).mean() > 0.1  # the character covers part of the image
+    assert np.array_equal(vs, cs)
+
+
+def test_both_methods_take_the_render_states(gpu, stage):
+    # linear table fog (group 2 uniforms, FOG variant) reaches the skinned variant as well
+    fog = RenderState().set(FOGENABLE=True, FOGTABLEMODE="LINEAR", FOGSTART=6.0, FOGEND=8.0,
+                            FOGCOLOR=0xFF3060FF)
+    foggy = Stage(gpu, fog)
+    bent = bend(stage.BONES, 4.0, 0.12)
+    vs = foggy.render(SkinMethod.VERTEX_SHADER, bent)
+    assert np.array_equal(vs, foggy.render(SkinMethod.COMPUTE, bent))
+    clear = stage.render(SkinMethod.VERTEX_SHADER, bent)
+    covered = clear[..., :3].max(axis=2) > 20
+    assert (np.abs(vs.astype(int) - clear)[covered].max(axis=1) > 10).mean() > 0.5  # fogged
+
+
+@pytest.mark.parametrize("method", [SkinMethod.VERTEX_SHADER, SkinMethod.COMPUTE])
+def test_bent_pose_differs_from_bind_pose(stage, method):
+    bind = stage.render(method, bend(stage.BONES, 4.0, 0.0))
+    bent = stage.render(method, bend(stage.BONES, 4.0, 0.12))
+
+    def lit(img):
+        return img[..., :3].max(axis=2) > 20
+
+    # the tip swings sideways: a good share of the silhouette moves
+    changed = (lit(bind) != lit(bent)).mean()
+    assert changed > 0.05, changed
+    # bent about +z the tube curls towards -x, which is left in this view: its pixels move left
+    assert np.nonzero(lit(bent))[1].mean() < np.nonzero(lit(bind))[1].mean() - 5
+
+
+CREATORS = ["create_buffer", "create_buffer_with_data", "create_texture", "create_bind_group",
+            "create_bind_group_layout", "create_pipeline_layout", "create_render_pipeline",
+            "create_compute_pipeline", "create_shader_module", "create_render_bundle_encoder"]
+
+
+@pytest.mark.parametrize("method", [SkinMethod.VERTEX_SHADER, SkinMethod.COMPUTE])
+def test_frames_create_no_gpu_object(stage, monkeypatch, method):
+    seen = dict.fromkeys(CREATORS, 0)
+    for name in CREATORS:
+        original = getattr(api.GPUDevice, name)
+
+        def counting(self, *a, _name=name, _orig=original, **kw):
+            seen[_name] += 1
+            return _orig(self, *a, **kw)
+
+        monkeypatch.setattr(api.GPUDevice, name, counting)
+    stage.frame(method, bend(stage.BONES, 4.0, 0.0))  # warm-up: pipelines and bundles
+    before = dict(seen)
+    for i in range(10):
+        stage.frame(method, bend(stage.BONES, 4.0, 0.02 * i))
+    assert {k: seen[k] - before[k] for k in CREATORS if seen[k] != before[k]} == {}
+    stage.target.sync()
+
+
+def test_device_loss_rebuilds_buffers_and_keeps_the_pose(gpu):
+    from engine.gpu.context import GPUContext
+
+    ctx = GPUContext(gpu.adapter)  # own context: the shared one stays healthy for other tests
+    mesh, idx, w = skinned_tube(12, 8, 6)
+    skinned = SkinnedMeshGpu(ctx, mesh, idx, w, 6)
+    other = skinned.instance()
+    pal = bend(6, 4.0, 0.25)
+    skinned.upload_palette(pal)
+    for read in GPU_METHODS.values():
+        read(skinned)  # pipelines exist before the loss, as in a running frame loop
+    old = skinned.palette_buffer
+    ctx.lose_device()
+    with pytest.raises(wgpu.GPUError):
+        read_back_compute(skinned)
+    ctx.recreate()
+    assert skinned.palette_buffer is not old
+    for read in GPU_METHODS.values():
+        assert_matches_reference(read(skinned), mesh, idx, w, pal)
+        np.testing.assert_allclose(read(other)[0], mesh.positions, atol=1e-6)  # still in bind pose
