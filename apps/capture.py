@@ -41,6 +41,8 @@ def add_parser(sub) -> None:
     p.add_argument("--frames", type=int, default=1, help="number of frames (default 1)")
     p.add_argument("--fps", type=float, default=30.0, help="frames per second of a sequence (default 30)")
     p.add_argument("--set", dest="set_name", help="animation set of a .x file (default: its first)")
+    p.add_argument("--skinning", default="vertex-shader", choices=["software", "vertex-shader", "compute"],
+                   help="how .x characters are skinned (default vertex-shader)")
     p.add_argument("--timings", action="store_true",
                    help="print per-pass CPU and GPU times of the last frame (a first frame includes "
                         "pipeline creation)")
@@ -59,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"--fps {args.fps}: must be positive")
     if args.time != args.time or args.time < 0:
         raise InputError(f"--time {args.time}: must be a non-negative number of seconds")
-    load_scene(args.scene, args.set_name)  # bad scenes and files fail before any GPU work
+    load_scene(args.scene, args.set_name, args.skinning)  # bad scenes and files fail before any GPU work
     paths = frame_paths(Path(args.out), args.frames)
     check_writable(paths[0])
     if args.plan:
@@ -67,7 +69,8 @@ def run(args: argparse.Namespace) -> int:
 
     from engine.gpu.context import get_context
 
-    cap = Capturer(get_context(), CaptureSpec(args.scene, width, height, set_name=args.set_name))
+    cap = Capturer(get_context(), CaptureSpec(args.scene, width, height, set_name=args.set_name,
+                                              skinning=args.skinning))
     for i, path in enumerate(paths):
         write_png(path, cap.frame(args.time + i / args.fps))
     print(paths[0] if len(paths) == 1 else f"{paths[0]} .. {paths[-1]} ({len(paths)} frames)")

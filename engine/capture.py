@@ -18,9 +18,10 @@ class CaptureSpec:
     height: int
     color_space: str = "srgb"
     set_name: str | None = None
+    skinning: str = "vertex-shader"
 
 
-def load_scene(name: str, set_name: str | None = None):
+def load_scene(name: str, set_name: str | None = None, skinning: str = "vertex-shader"):
     """(drawlist, animate) for a built-in scene name or a .x file; InputError otherwise."""
     if name.lower().endswith(".x") or Path(name).is_file():
         from engine import xfile
@@ -28,7 +29,7 @@ def load_scene(name: str, set_name: str | None = None):
 
         if not Path(name).is_file():
             raise InputError(f"{name}: no such file")
-        xs = XScene(xfile.load(name), set_name)
+        xs = XScene(xfile.load(name), set_name, skin_method=skinning)
         return xs.draw_list(0.0), xs.animate
     if set_name is not None:
         raise InputError(f"--set {set_name}: only .x files have animation sets")
@@ -48,7 +49,7 @@ class Capturer:
 
         self.ctx = ctx
         self.spec = spec
-        self.scene, self._animate = load_scene(spec.scene, spec.set_name)
+        self.scene, self._animate = load_scene(spec.scene, spec.set_name, spec.skinning)
         self.target = OffscreenTarget(ctx, spec.width, spec.height, spec.color_space)
         self.renderer = SceneRenderer(ctx, self.scene, self.target.format)
 
@@ -63,7 +64,7 @@ class Capturer:
             yield self.frame(t)
 
 
-def render_scene(name: str, width: int, height: int, t: float = 0.0, ctx=None) -> np.ndarray:
+def render_scene(name: str, width: int, height: int, t: float = 0.0, ctx=None, **spec) -> np.ndarray:
     from engine.gpu.context import get_context
 
-    return Capturer(ctx or get_context(), CaptureSpec(name, width, height)).frame(t)
+    return Capturer(ctx or get_context(), CaptureSpec(name, width, height, **spec)).frame(t)

@@ -97,6 +97,19 @@ class Light:
 
 
 @dataclass
+class SkinBinding:
+    """Instance `instance` draws meshes[mesh] skinned: per-vertex bones and weights, and this
+    frame's palette (bone = offset x combined), written by the scene's animate()."""
+
+    mesh: int
+    instance: int
+    indices: np.ndarray  # (V, 4) uint32
+    weights: np.ndarray  # (V, 4) float32
+    palette: np.ndarray  # (B, 4, 4) float32
+    software: tuple[np.ndarray, np.ndarray] | None = None  # SOFTWARE: CPU-skinned (positions, normals)
+
+
+@dataclass
 class RenderView:
     """A second camera rendered to a texture that materials sample (a monitor screen).
 
@@ -123,7 +136,8 @@ class DrawList:
     light: Light = field(default_factory=Light)
     clear_color: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.0)
     views: list[RenderView] = field(default_factory=list)
-    dirty_meshes: set[int] = field(default_factory=set)  # vertices changed on the CPU (SOFTWARE skinning)
+    skins: list[SkinBinding] = field(default_factory=list)
+    skin_method: str = "vertex-shader"  # software | vertex-shader | compute (engine.gpu.skinning)
 
     def __post_init__(self):
         self.worlds = np.ascontiguousarray(np.asarray(self.worlds, np.float32).reshape(-1, 4, 4))

@@ -1,13 +1,14 @@
 """One frame of a DrawList through the render graph: the path every front-end shares.
 
-Graph per frame: one pass per RenderView (a second camera into its own texture: a monitor),
-then the main forward pass into the imported output, sampling those textures.
+Graph per frame: a compute pass that pre-skins the characters (COMPUTE skinning only), one pass
+per RenderView (a second camera into its own texture: a monitor), then the main forward pass
+into the imported output, sampling those textures.
 """
 from __future__ import annotations
 
 from engine.drawlist import DrawList
 from engine.gpu.executor import GpuTexture, GraphRunner
-from engine.graph import RenderGraph, Size, TextureDesc
+from engine.graph import BufferDesc, RenderGraph, Size, TextureDesc
 from engine.passes.forward import DEPTH_FORMAT, ForwardPass, SceneGpu, ViewUniforms
 
 RT_FORMAT = "rgba8unorm-srgb"
@@ -19,18 +20,40 @@ class SceneRenderer:
         self.scene = scene
         self.color_format = color_format
         self.scene_gpu = SceneGpu(ctx, scene)
+        skinned = {b.instance for b in scene.skins}
         self.main_view = ViewUniforms(self.scene_gpu, "main")
-        self.main_pass = ForwardPass(self.scene_gpu, color_format, depth_format)
+        self.main_pass = ForwardPass(self.scene_gpu, color_format, depth_format, skip_instances=skinned)
+        self.skinned_pass = self._skinned_pass(depth_format) if scene.skins else None
         self.rt_views = [(v, ViewUniforms(self.scene_gpu, v.name),
-                          ForwardPass(self.scene_gpu, RT_FORMAT, depth_format, skip_render_target=v.name))
+                          ForwardPass(self.scene_gpu, RT_FORMAT, depth_format, skip_render_target=v.name,
+                                      skip_instances=skinned))
                          for v in scene.views]
         self.graph = self._build_graph(depth_format)
         self.runner = GraphRunner(ctx, self.graph)
+
+    def _skinned_pass(self, depth_format: str):
+        from engine.gpu.skinning import SkinMethod, SkinnedDraw, SkinnedForwardPass, SkinnedMeshGpu
+
+        scene = self.scene
+        self.skinned_meshes = [SkinnedMeshGpu(self.ctx, scene.meshes[b.mesh], b.indices, b.weights, len(b.palette))
+                               for b in scene.skins]
+        draws = [SkinnedDraw(m, scene.instances[b.instance].material, b.instance)
+                 for m, b in zip(self.skinned_meshes, scene.skins)]
+        return SkinnedForwardPass(self.scene_gpu, draws, self.color_format, depth_format,
+                                  method=SkinMethod(scene.skin_method))
 
     def _build_graph(self, depth_format: str) -> RenderGraph:
         g = RenderGraph()
         g.import_texture("output", TextureDesc(self.color_format, Size.relative(1.0),
                                                usage=frozenset({"RENDER_ATTACHMENT"})))
+        computes = self.skinned_pass is not None and self.skinned_pass.method.value == "compute"
+        if computes:
+            # the skinned vertex buffers live outside the graph; declaring them orders the passes
+            g.import_buffer("skinned-vertices", BufferDesc(sum(m.output_buffer.size for m in self.skinned_meshes),
+                                                           usage=frozenset({"STORAGE", "VERTEX"})))
+            with g.add_pass("skin", kind="compute") as p:
+                p.write_storage("skinned-vertices")
+                p.set_execute(lambda pc: self.skinned_pass.dispatch(pc.cpass))
         for view, uniforms, fpass in self.rt_views:
             size = Size.relative(*view.size) if view.relative else Size.absolute(*view.size)
             with g.add_pass(f"view:{view.name}") as p:
@@ -40,6 +63,8 @@ class SceneRenderer:
         with g.add_pass("forward") as p:
             for view, _, _ in self.rt_views:
                 p.sample(view.name)
+            if computes:
+                p.read_storage("skinned-vertices")
             p.write_color("output", clear=self.scene.clear_color)
             p.write_depth("depth", TextureDesc(depth_format), clear=1.0, stencil_clear=0)
             p.set_execute(self._main_pass)
@@ -58,15 +83,25 @@ class SceneRenderer:
             self.scene_gpu.bind_render_targets(pc.texture)
         self.main_view.update(self.scene.camera, w / h)
         self.main_pass.draw(pc.rpass, self.main_view)
+        if self.skinned_pass is not None:
+            self.skinned_pass.draw(pc.rpass, self.main_view)
 
     @property
     def timer(self):
         return self.runner.timer
+
+    def _upload_skins(self) -> None:
+        for mesh, b in zip(self.skinned_meshes, self.scene.skins):
+            if self.skinned_pass.method.value == "software":
+                mesh.upload_software(*b.software)
+            else:
+                mesh.upload_palette(b.palette)
 
     def render(self, output: GpuTexture, width: int, height: int) -> bool:
         """Draw one frame into `output`; False (and nothing drawn) for a 0x0 output."""
         if width <= 0 or height <= 0:
             return False
         self.scene_gpu.upload_objects()
-        self.scene_gpu.upload_meshes()
+        if self.skinned_pass is not None:
+            self._upload_skins()
         return self.runner.run((width, height), {"output": output})

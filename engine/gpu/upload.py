@@ -12,8 +12,7 @@ class GpuMesh:
 
     def __init__(self, device, mesh: MeshData):
         self.vertex_buffer = device.create_buffer_with_data(
-            label=f"{mesh.name}-vb", data=mesh.interleaved().tobytes(),
-            usage=wgpu.BufferUsage.VERTEX | wgpu.BufferUsage.COPY_DST)  # COPY_DST: CPU-skinned updates
+            label=f"{mesh.name}-vb", data=mesh.interleaved().tobytes(), usage=wgpu.BufferUsage.VERTEX)
         idx = mesh.indices if mesh.indices.size else np.zeros(3, np.uint32)
         self.index_buffer = device.create_buffer_with_data(
             label=f"{mesh.name}-ib", data=idx.tobytes(), usage=wgpu.BufferUsage.INDEX)

@@ -123,12 +123,6 @@ class SceneGpu:
         self.ctx.queue.write_buffer(self.material_buffers[index], 0,
                                     material_record(self.scene.materials[index]).tobytes())
 
-    def upload_meshes(self) -> None:
-        """Re-upload meshes whose vertices changed on the CPU (in place: no new buffer)."""
-        for i in self.scene.dirty_meshes:
-            self.ctx.queue.write_buffer(self.meshes[i].vertex_buffer, 0, self.scene.meshes[i].interleaved())
-        self.scene.dirty_meshes.clear()
-
     def upload_objects(self) -> None:
         n = len(self.scene.instances)
         if n:
@@ -180,7 +174,7 @@ class ForwardPass:
 
     def __init__(self, scene_gpu: SceneGpu, color_format: str, depth_format: str = DEPTH_FORMAT,
                  sample_count: int = 1, skip_render_target: str | None = None,
-                 state: RenderState | None = None):
+                 state: RenderState | None = None, skip_instances=()):
         self.sg = scene_gpu
         self.color_format, self.depth_format, self.sample_count = color_format, depth_format, sample_count
         self.features = tuple(scene_gpu.ctx.adapter.features)
@@ -189,8 +183,10 @@ class ForwardPass:
         self.set_state(state or RenderState())
         scene = scene_gpu.scene
         # a view rendered into `skip_render_target` must not draw what samples it (feedback)
-        keep = [i for i, inst in enumerate(scene.instances)
-                if skip_render_target is None or scene.materials[inst.material].render_target != skip_render_target]
+        # skinned instances are drawn by engine.gpu.skinning's pass instead
+        skip = set(skip_instances)
+        keep = [i for i, inst in enumerate(scene.instances) if i not in skip and (
+                skip_render_target is None or scene.materials[inst.material].render_target != skip_render_target)]
         self.order = sorted(keep, key=lambda i: (scene.instances[i].material, scene.instances[i].mesh))
         # the draw loop as flat commands: (material to bind or -1, mesh to bind or -1, first_instance)
         cmds, mat, mesh = [], None, None

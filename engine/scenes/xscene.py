@@ -18,7 +18,7 @@ from engine.anim.keys import CLOSED, LINEAR, OPEN, SPLINE
 from engine.anim.keys import Animation as AnimTrack
 from engine.anim.keys import AnimationKey as AnimKey
 from engine.anim.keys import AnimationSet as AnimSet
-from engine.drawlist import Camera, DrawList, Light, Material, MeshData, Texture
+from engine.drawlist import Camera, DrawList, Light, Material, MeshData, SkinBinding, Texture
 from engine.errors import InputError
 from engine.pose.hierarchy import Hierarchy
 from engine.pose.palette import palette
@@ -91,8 +91,14 @@ class XMesh:
     skin: object | None = None
 
 
+SKIN_METHODS = ("software", "vertex-shader", "compute")
+
+
 class XScene:
-    def __init__(self, xf, set_name: str | None = None, texture_loader=None):
+    def __init__(self, xf, set_name: str | None = None, texture_loader=None, skin_method: str = "vertex-shader"):
+        if skin_method not in SKIN_METHODS:
+            raise InputError(f"skinning method {skin_method!r}: expected one of {', '.join(SKIN_METHODS)}")
+        self.skin_method = skin_method
         from engine.xfile.textures import read_texture
 
         self.xf = xf
@@ -172,38 +178,49 @@ class XScene:
 
     # --- as a DrawList -------------------------------------------------------------------------
     def draw_list(self, t: float = 0.0) -> DrawList:
+        """Meshes in bind pose; skinned ones carry a SkinBinding the renderer skins with."""
         worlds = self.worlds(t)
-        meshes, placed, self._mesh_slots = [], [], []
+        meshes, placed, skins, framing = [], [], [], []
+        self._slots = []  # (xmesh, binding index or None) per instance
         for xm in self.meshes:
-            pos, nrm = self.posed_vertices(xm, worlds) if xm.skin else (xm.positions, xm.normals)
             world = np.eye(4, dtype=np.float32) if xm.skin else worlds[xm.frame]
+            posed = self.posed_vertices(xm, worlds)[0] if xm.skin else xm.positions
             for mat, idx in xm.subsets:
-                self._mesh_slots.append((xm, len(meshes)))
-                meshes.append(MeshData(f"{xm.name}/{self.materials[mat].name}", pos, nrm, xm.uvs, idx))
+                meshes.append(MeshData(f"{xm.name}/{self.materials[mat].name}", xm.positions, xm.normals,
+                                       xm.uvs, idx))
                 placed.append((len(meshes) - 1, mat, world))
-        scene = DrawList.place(meshes, self.materials, placed, self.auto_camera(meshes, placed),
-                               light=Light(direction=(0.3, -0.8, 0.6)), clear_color=(0.3, 0.35, 0.45, 1.0))
+                framing.append(posed[np.unique(idx)] if len(idx) else posed[:0])
+                if xm.skin is not None:
+                    skins.append(SkinBinding(len(meshes) - 1, len(placed) - 1, xm.skin.indices[xm.source],
+                                             xm.skin.weights[xm.source], np.zeros((len(xm.skin.bone_names), 4, 4), np.float32)))
+                    self._slots.append((xm, len(skins) - 1))
+                else:
+                    self._slots.append((xm, None))
+        scene = DrawList.place(meshes, self.materials, placed, self.auto_camera(framing, placed),
+                               light=Light(direction=(0.3, -0.8, 0.6)), clear_color=(0.3, 0.35, 0.45, 1.0),
+                               skins=skins, skin_method=self.skin_method)
+        self.animate(scene, t)
         return scene
 
     def animate(self, scene: DrawList, t: float) -> None:
-        """Pose at time t: rigid worlds, and re-skinned vertices of skinned meshes (dirty)."""
+        """Pose at time t: rigid worlds, and each skin's palette (and, SOFTWARE, its vertices)."""
         worlds = self.worlds(t)
-        posed = {}
-        for k, (xm, slot) in enumerate(self._mesh_slots):
-            if xm.skin is None:
+        done = {}
+        for k, (xm, b) in enumerate(self._slots):
+            if b is None:
                 scene.worlds[k] = worlds[xm.frame]
-            else:
-                if id(xm) not in posed:
-                    posed[id(xm)] = self.posed_vertices(xm, worlds)
-                pos, nrm = posed[id(xm)]
-                scene.meshes[slot].positions[:] = pos
-                scene.meshes[slot].normals[:] = nrm
-                scene.dirty_meshes.add(slot)
+                continue
+            binding = scene.skins[b]
+            if id(xm) not in done:
+                done[id(xm)] = (palette(worlds, xm.skin.bone_frames, xm.skin.offsets),
+                                self.posed_vertices(xm, worlds) if self.skin_method == "software" else None)
+            binding.palette[:] = done[id(xm)][0]
+            binding.software = done[id(xm)][1]
 
     @staticmethod
-    def auto_camera(meshes, placed) -> Camera:
-        """Frame the bounding box from the front (-z), a little above, with a 45 degree fov."""
-        pts = [d3dx.transform_coord(meshes[m].positions, np.asarray(w)) for m, _, w in placed if len(meshes[m].positions)]
+    def auto_camera(framing, placed) -> Camera:
+        """Frame the posed bounding box from the front (-z), a little above, 45 degree fov."""
+        pts = [d3dx.transform_coord(p, np.asarray(w)) for p, (_, _, w) in zip(framing, placed) if len(p)]
         if not pts:
             return Camera(eye=(0, 0, -5), at=(0, 0, 0))
         allp = np.concatenate(pts)
