@@ -13,7 +13,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from engine.drawlist import Camera, DrawList, Instance, Light, Material
+from engine import d3dx
+from engine.drawlist import Camera, DrawList, Instance, Light, Material, SkinBinding
 from engine.scenes import primitives
 
 WARMUP = 10
@@ -76,9 +77,99 @@ def record(scenario, n, cpu, gpu, wall, width, height, ctx) -> dict:
             "adapter": ctx.describe()}
 
 
+def tiny_sized_skin(seed: int = 7):
+    """A synthetic mesh the size of tiny.x (4,432 vertices, 35 bones, 1-2 influences)."""
+    rng = np.random.default_rng(seed)
+    v, b = 4432, 35
+    positions = rng.normal(size=(v, 3)).astype(np.float32)
+    normals = positions / np.linalg.norm(positions, axis=1, keepdims=True)
+    indices = np.zeros((v, 4), np.uint32)
+    indices[:, :2] = rng.integers(0, b, (v, 2))
+    weights = np.zeros((v, 4), np.float32)
+    weights[:, 0] = rng.uniform(0.5, 1.0, v)
+    weights[:, 1] = 1.0 - weights[:, 0]
+    angles = rng.uniform(-0.5, 0.5, b)
+    pal = np.array([d3dx.multiply(d3dx.rotation_y(a), d3dx.translation(a, 0, 0)) for a in angles], np.float32)
+    return positions, normals, indices, weights, pal
+
+
+def bench_skinning_cpu(ctx, n: int, width: int, height: int, frames: int) -> dict:
+    from engine.skin.software import skin_vertices
+
+    positions, normals, indices, weights, pal = tiny_sized_skin()
+    times = []
+    for f in range(WARMUP + frames):
+        t0 = time.perf_counter()
+        for _ in range(n):
+            skin_vertices(positions, normals, indices, weights, pal)
+        if f >= WARMUP:
+            times.append((time.perf_counter() - t0) * 1e3)
+    return record("skinning-cpu", n, times, [], times, width, height, ctx)
+
+
+def crowd_scene(n: int, method: str):
+    """n copies of the project's character on a grid, each with its own skin binding."""
+    from engine import xfile
+    from engine.resources import asset_path
+    from engine.scenes.xscene import XScene
+
+    xs = XScene(xfile.load(asset_path("character/character.x")), skin_method=method)
+    one = xs.draw_list(0.0)
+    side = int(np.ceil(np.sqrt(n)))
+    k = np.arange(n)
+    worlds = np.tile(np.eye(4, dtype=np.float32), (n, 1, 1))
+    worlds[:, 3, 0] = (k % side - (side - 1) / 2) * 1.2
+    worlds[:, 3, 2] = (k // side) * 1.2
+    base = one.skins[0]
+    skins = [SkinBinding(0, i, base.indices, base.weights, base.palette.copy()) for i in range(n)]
+    far = side * 1.2
+    cam = Camera(eye=(0.0, 1.5 + far * 0.4, -2.5 - far * 0.4), at=(0.0, 0.9, far * 0.4),
+                 fovy=np.pi / 3, znear=0.1, zfar=far * 3 + 10)
+    scene = DrawList(one.meshes[:1], one.materials, [Instance(0, one.instances[0].material)] * n, worlds, cam,
+                     Light(), skins=skins, skin_method=method)
+    return xs, scene
+
+
+def bench_skinning_gpu(method: str):
+    def run(ctx, n: int, width: int, height: int, frames: int) -> dict:
+        from engine.anim.controller import AnimationController
+        from engine.pose.palette import palette
+        from engine.render import SceneRenderer
+        from engine.targets.offscreen import OffscreenTarget
+
+        xs, scene = crowd_scene(n, method)
+        xm = next(m for m in xs.meshes if m.skin is not None)
+        # one batched controller animates the whole crowd, each character at its own phase
+        ctl = AnimationController(xs.hierarchy, xs.sets, tracks=1, instances=n)
+        ctl.set_track_position(0, np.linspace(0.0, 1.0, n, endpoint=False))
+        target = OffscreenTarget(ctx, width, height)
+        renderer = SceneRenderer(ctx, scene, target.format)
+        cpu, wall = [], []
+        for f in range(WARMUP + frames):
+            t0 = time.perf_counter()
+            ctl.advance_time(1 / 60)
+            pals = palette(ctl.world_matrices(), xm.skin.bone_frames, xm.skin.offsets)
+            for b, p in zip(scene.skins, pals):
+                b.palette = p
+            renderer.render(target.output, width, height)
+            t1 = time.perf_counter()
+            target.sync()
+            if f >= WARMUP:
+                cpu.append((t1 - t0) * 1e3)
+                wall.append((time.perf_counter() - t0) * 1e3)
+        renderer.timer.wait_all()
+        gpu = list(renderer.timer.totals)[-frames:] if renderer.timer.available else []
+        return record(f"skinning-{'vs' if method == 'vertex-shader' else method}", n, cpu, gpu, wall,
+                      width, height, ctx)
+    return run
+
+
 # scenario -> (default n values, runner(ctx, n, width, height, frames) -> record)
 SCENARIOS: dict[str, tuple[tuple[int, ...], Callable]] = {
     "draws": ((1, 100, 1000, 5000), bench_draws),
+    "skinning-cpu": ((1,), bench_skinning_cpu),
+    "skinning-vs": ((1, 10, 100), bench_skinning_gpu("vertex-shader")),
+    "skinning-compute": ((1, 10, 100), bench_skinning_gpu("compute")),
 }
 
 
