@@ -53,3 +53,11 @@ def test_timer_without_timestamp_feature_says_not_available(gpu):
     timer.cpu_begin("forward")
     timer.cpu_end("forward")
     assert "not available" in timer.table() and "n/a" in timer.table()
+
+
+def test_skinning_bench_scenarios_run(gpu, capsys):
+    assert main(["-q", "bench", "--json", "--scenario", "skinning-cpu", "--scenario", "skinning-vs",
+                 "--scenario", "skinning-compute", "--n", "2", "--frames", "2", "--size", "64x36"]) == 0
+    records = json.loads(capsys.readouterr().out)
+    assert [r["scenario"] for r in records] == ["skinning-cpu", "skinning-vs", "skinning-compute"]
+    assert records[0]["gpu_ms"] is None and all(r["cpu_ms"] > 0 for r in records)
