@@ -138,6 +138,22 @@ class DrawList:
     views: list[RenderView] = field(default_factory=list)
     skins: list[SkinBinding] = field(default_factory=list)
     skin_method: str = "vertex-shader"  # software | vertex-shader | compute (engine.gpu.skinning)
+    state: dict = field(default_factory=dict)  # the scene module's own bookkeeping for animate()
+
+    def append(self, other: "DrawList", placement: np.ndarray) -> tuple[int, int]:
+        """Add `other`'s meshes, materials, instances (placed by `placement`) and skins.
+
+        Returns (first instance, count) of the added instances. Skin bindings keep sharing their
+        palette arrays with `other`, so posing `other` poses the copy.
+        """
+        m0, mt0, k0 = len(self.meshes), len(self.materials), len(self.instances)
+        self.meshes += other.meshes
+        self.materials += other.materials
+        self.instances += [Instance(i.mesh + m0, i.material + mt0) for i in other.instances]
+        self.worlds = np.concatenate([self.worlds, other.worlds @ np.asarray(placement, np.float32)])
+        self.skins += [SkinBinding(b.mesh + m0, b.instance + k0, b.indices, b.weights, b.palette, b.software)
+                       for b in other.skins]
+        return k0, len(other.instances)
 
     def __post_init__(self):
         self.worlds = np.ascontiguousarray(np.asarray(self.worlds, np.float32).reshape(-1, 4, 4))

@@ -86,6 +86,12 @@ class SceneRenderer:
         if self.skinned_pass is not None:
             self.skinned_pass.draw(pc.rpass, self.main_view)
 
+    def set_state(self, state) -> None:
+        """D3D9 render states for every forward pass of the frame (scene, characters, views)."""
+        for fpass in [self.main_pass, self.skinned_pass, *(f for _, _, f in self.rt_views)]:
+            if fpass is not None:
+                fpass.set_state(state)
+
     @property
     def timer(self):
         return self.runner.timer

@@ -31,10 +31,31 @@ def build() -> DrawList:
     ]
     camera = Camera(eye=(3.5, 3.0, -5.5), at=(0.0, 0.6, 0.5), fovy=np.pi / 4, znear=0.1, zfar=50.0)
     light = Light(direction=(0.5, -1.0, 0.35), color=(1.0, 0.96, 0.9), ambient=(0.22, 0.24, 0.3))
-    return DrawList.place(meshes, materials, instances, camera, light=light, clear_color=(0.35, 0.5, 0.75, 1.0))
+    scene = DrawList.place(meshes, materials, instances, camera, light=light, clear_color=(0.35, 0.5, 0.75, 1.0))
+    _add_character(scene)
+    return scene
+
+
+def _add_character(scene: DrawList) -> None:
+    """The project's skinned character (assets/character), walking on the spot."""
+    from engine import xfile
+    from engine.resources import asset_path
+    from engine.scenes.xscene import XScene
+
+    xs = XScene(xfile.load(asset_path("character/character.x")), "walk")
+    own = xs.draw_list(0.0)
+    first, count = scene.append(own, CHARACTER_PLACE)
+    scene.state["character"] = (xs, own, first, count)
+
+
+CHARACTER_PLACE = d3dx.multiply(d3dx.rotation_y(-0.8), d3dx.translation(-2.3, 0.0, -1.3))
 
 
 def animate(scene: DrawList, t: float) -> None:
-    """The crate turns a quarter turn every 2 s; time is injected, never read from a clock."""
+    """The crate turns a quarter turn every 2 s and the character walks; time is injected,
+    never read from a clock."""
     spin = d3dx.rotation_y(t * np.pi / 4)
     scene.worlds[1] = d3dx.multiply(spin, d3dx.translation(-1.2, 0.5, 0.5))
+    xs, own, first, count = scene.state["character"]
+    xs.animate(own, t)  # poses the shared palettes
+    scene.worlds[first:first + count] = own.worlds @ CHARACTER_PLACE

@@ -76,3 +76,13 @@ def test_time_is_injected(gpu, image):
 
 def test_golden(image, golden):
     golden("demo_t1", image, tol=2, max_fraction=0.002)
+
+
+def test_demo_loads_the_project_character(gpu):
+    scene = demo.build()
+    assert len(scene.skins) == 1 and len(scene.skins[0].palette) >= 20  # skinned, 20+ bones
+    a, b = (render_scene("demo", W, H, t=t, ctx=gpu)[..., :3].astype(int) for t in (1.0, 1.25))
+    moved = np.any(a != b, axis=2)
+    c, r = project(np.asarray(scene.worlds[scene.skins[0].instance])[3, :3] + np.array([0, 0.9, 0]))
+    # the crate turns too, so look only around the character: its limbs moved
+    assert moved[r - 40:r + 40, c - 30:c + 30].mean() > 0.02

@@ -16,7 +16,7 @@ def render(gpu, state=None):
     tgt = OffscreenTarget(gpu, W, H)
     r = SceneRenderer(gpu, demo.build(), tgt.format)
     if state is not None:
-        r.main_pass.set_state(state)
+        r.set_state(state)
     r.render(tgt.output, W, H)
     return tgt.read()[..., :3].astype(int)
 
