@@ -140,7 +140,7 @@ class DrawList:
     skin_method: str = "vertex-shader"  # software | vertex-shader | compute (engine.gpu.skinning)
     state: dict = field(default_factory=dict)  # the scene module's own bookkeeping for animate()
 
-    def append(self, other: "DrawList", placement: np.ndarray) -> tuple[int, int]:
+    def append(self, other: DrawList, placement: np.ndarray) -> tuple[int, int]:
         """Add `other`'s meshes, materials, instances (placed by `placement`) and skins.
 
         Returns (first instance, count) of the added instances. Skin bindings keep sharing their

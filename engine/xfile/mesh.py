@@ -54,6 +54,8 @@ def check_indices(ctx, obj, indices: np.ndarray, limit: int, what: str, of: str)
 
 def triangulate(sizes: np.ndarray, flat: np.ndarray):
     """Fan triangulation of polygons: (T, 3) indices and the polygon of each triangle."""
+    if len(sizes) and int(sizes.min()) == int(sizes.max()) == 3:  # the usual: all triangles
+        return flat.reshape(-1, 3).astype(np.uint32), np.arange(len(sizes), dtype=np.uint32)
     sizes = sizes.astype(np.int64)
     per = np.maximum(sizes - 2, 0)
     total = int(per.sum())

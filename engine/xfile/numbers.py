@@ -1,7 +1,8 @@
 """Bulk parsing of the numeric runs of a text .x file.
 
 All runs of a file are parsed together, joined by a sentinel ``!``. The fast path (no number
-with an exponent, as exporters write them) parses the whole text twice as int64 with numpy:
+with an exponent, as exporters write them) parses the whole text twice as int64 with numpy
+(the two passes in parallel for files over a megabyte: numpy's parser releases the GIL):
 
 - once with the decimal points deleted: the mantissa ``m`` of every number ("-12.5" -> -125);
 - once with digits mapped to 0, the point to 1, a minus to 5 and the sentinel to 2: each number
@@ -17,6 +18,8 @@ from __future__ import annotations
 
 import re
 import warnings
+from concurrent.futures import ThreadPoolExecutor
+from functools import cache
 
 import numpy as np
 
@@ -27,6 +30,7 @@ _LAYOUT = bytes.maketrans(_SEPARATORS + b"!0123456789.-+",
 _FLOATS = bytes.maketrans(_SEPARATORS, b" " * len(_SEPARATORS))
 _POW10 = 10 ** np.arange(19, dtype=np.int64)
 _INT64_MAX = np.iinfo(np.int64).max
+_THREADED_BYTES = 1 << 20
 _WORD = re.compile(rb"[^\s,;]+")
 
 
@@ -61,27 +65,57 @@ def _ints(buf: bytes):
         return None
 
 
+def _mantissa(joined: bytes):
+    digits = joined.translate(_MANTISSA, b".")
+    return len(joined) - len(digits), _ints(digits)
+
+
 def _fast(joined: bytes):
-    mantissa = _ints(joined.translate(_MANTISSA, b"."))
-    layout = _ints(joined.translate(_LAYOUT))
+    # numpy parses without the GIL: on big files the two passes run on two cores
+    if len(joined) >= _THREADED_BYTES:
+        pending = _pool().submit(_mantissa, joined)
+        layout = _ints(joined.translate(_LAYOUT))
+        points, mantissa = pending.result()
+    else:
+        points, mantissa = _mantissa(joined)
+        layout = _ints(joined.translate(_LAYOUT))
     if mantissa is None or layout is None or len(mantissa) != len(layout):
         return None
-    if len(mantissa) and (np.abs(mantissa).max() >= 2 ** 53 or layout.max() == _INT64_MAX):
+    if len(mantissa) and (max(-int(mantissa.min()), int(mantissa.max())) >= 2 ** 53
+                          or int(layout.max()) >= 2 ** 53):
         return None
-    # layout = sign * 10**(length-1) + point, sign in {0, 5}, point 0 or 10**digits_after
-    top = _POW10[np.maximum(np.searchsorted(_POW10, layout, side="right") - 1, 0)]
-    negative = (layout // top == 5) & (layout > 0)
-    point = np.where(negative, layout - 5 * top, layout)
     sentinel = layout == 2
-    point_top = _POW10[np.maximum(np.searchsorted(_POW10, point, side="right") - 1, 0)]
-    ok = sentinel | (point == 0) | (point == point_top)
-    if not ok.all():
-        return None  # two points, a stray sign: let the careful path say where
-    values = mantissa / np.where(point == 0, 1, point)
-    values[negative & (mantissa == 0)] = -0.0  # "-0.000000" keeps its sign, as float() does
-    cuts = np.flatnonzero(sentinel)
-    pieces = np.split(values, cuts)
+    # layout = 5 * 10**(length-1) for a minus sign + 10**(digits after the point), if any.
+    # The binary exponent of the layout tells the cases apart: 10**k and 5 * 10**m (+ at most
+    # 2 % more) never share an exponent, so a table by exponent gives the sign part.
+    exponent = (layout.astype(np.float64).view(np.int64) >> 52) & 0x7FF
+    five_top = _FIVE_BY_EXPONENT.take(exponent)
+    negative = five_top > 0
+    point = np.subtract(layout, five_top, out=layout)
+    # every point in one number: as many numbers with a point as points in the text
+    if np.count_nonzero(point) - np.count_nonzero(sentinel) != points:
+        return None  # a number with two points: let the careful path say where
+    values = mantissa / np.maximum(point, 1, out=point)
+    np.negative(values, out=values, where=negative & (mantissa == 0))  # "-0.0" keeps its sign
+    pieces = np.split(values, np.flatnonzero(sentinel))
     return [pieces[0]] + [p[1:] for p in pieces[1:]]
+
+
+@cache
+def _pool() -> ThreadPoolExecutor:
+    return ThreadPoolExecutor(max_workers=1, thread_name_prefix="xfile-numbers")
+
+
+def _five_by_exponent() -> np.ndarray:
+    """Biased float64 exponent of 5 * 10**m -> 5 * 10**m (0 for every other exponent)."""
+    table = np.zeros(2048, np.int64)
+    for m in range(17):
+        value = 5 * 10 ** m
+        table[(np.array([value], np.float64).view(np.int64)[0] >> 52) & 0x7FF] = value
+    return table
+
+
+_FIVE_BY_EXPONENT = _five_by_exponent()
 
 
 def _slow(runs: list[bytes]):
