@@ -8,6 +8,7 @@ by their bones (bone = offset x combined) with an identity world, as in D3D's Sk
 """
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 
 import numpy as np
@@ -23,7 +24,7 @@ from engine.errors import InputError
 from engine.pose.hierarchy import Hierarchy
 from engine.pose.palette import palette
 from engine.skin.software import skin_vertices
-from engine.skin.weights import SkinWeights, build_skin
+from engine.skin.weights import SkinError, SkinWeights, build_skin
 
 
 def hierarchy_of(xf) -> tuple[Hierarchy, dict[int, int]]:
@@ -90,6 +91,8 @@ class XMesh:
     subsets: list[tuple[int, np.ndarray]]  # (material index in the XScene, triangle indices)
     skin: object | None = None
 
+
+log = logging.getLogger("xframe.scene")
 
 SKIN_METHODS = ("software", "vertex-shader", "compute")
 
@@ -163,7 +166,14 @@ class XScene:
         if m.skin_weights:
             sws = [SkinWeights(s.bone, s.vertices, s.weights, s.offset) for s in m.skin_weights]
             dup = m.duplicates if m.duplicates is not None and len(m.duplicates) == len(m.positions) else None
-            xm.skin = build_skin(sws, len(m.positions), self.hierarchy, duplication=dup)
+            try:
+                xm.skin = build_skin(sws, len(m.positions), self.hierarchy, duplication=dup)
+            except SkinError as exc:
+                raise InputError(f"{self.xf.source}:{m.position}: mesh {xm.name!r}: {exc}") from None
+            st = xm.skin.stats
+            if st.vertices_over_limit:
+                log.info("%s: mesh %r: %d vertices had more than 4 influences; largest weight dropped %.4f",
+                         self.xf.source, xm.name, st.vertices_over_limit, st.max_dropped_weight)
         return xm
 
     def worlds(self, t: float) -> np.ndarray:

@@ -87,3 +87,12 @@ def test_project_character_walks(character_frames):
 
 def test_project_character_golden(character_frames, golden):
     golden("character_walk_t0.3", character_frames[0.3], tol=2, max_fraction=0.003)
+
+
+def test_skin_weights_naming_a_missing_frame_exits_2(tmp_path, capsys):
+    x = tmp_path / "skin.x"
+    x.write_text("xof 0303txt 0032\nFrame Root { Mesh m { 3; 0;0;0;, 1;0;0;, 0;1;0;; 1; 3;0,1,2;;\n"
+                 " SkinWeights { \"Nowhere\"; 1; 0; 1.0; 1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1;; } } }\n")
+    assert main(["capture", str(x), "--out", str(tmp_path / "o.png"), "--size", "8x8"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "skin.x" in err and "Nowhere" in err
