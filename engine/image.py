@@ -9,6 +9,7 @@ import numpy as np
 from PIL import Image
 
 from engine.errors import InputError
+from engine.fileio import atomic_write
 
 
 def check_writable(path: Path) -> Path:
@@ -29,26 +30,8 @@ def check_writable(path: Path) -> Path:
 
 def write_png(path: Path, pixels: np.ndarray) -> None:
     """Write RGBA/RGB uint8 pixels; the file appears (or is replaced) only once complete."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".", prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            Image.fromarray(np.ascontiguousarray(pixels)).save(f, format="PNG")
-        os.chmod(tmp, _file_mode(path))  # mkstemp makes 0600; a PNG should be like any new file
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def _file_mode(path: Path) -> int:
-    try:
-        return path.stat().st_mode & 0o777  # replacing: keep the old file's permissions
-    except FileNotFoundError:
-        umask = os.umask(0)
-        os.umask(umask)
-        return 0o666 & ~umask
+    image = Image.fromarray(np.ascontiguousarray(pixels))
+    atomic_write(path, lambda f: image.save(f, format="PNG"))
 
 
 def read_png(path: Path) -> np.ndarray:

@@ -30,8 +30,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 from collections.abc import Callable, Sequence
 from dataclasses import replace
 from pathlib import Path
@@ -40,6 +38,7 @@ import numpy as np
 
 from engine.drawlist import Material, Texture
 from engine.errors import InputError
+from engine.fileio import atomic_write
 
 FORMAT, VERSION = "xframe-materials", 1
 TOP_KEYS = ("format", "version", "mesh", "materials")
@@ -223,15 +222,6 @@ def _dumps(doc: dict) -> str:
     return "\n".join(lines) + "\n}\n"
 
 
-def _file_mode(path: Path) -> int:
-    try:
-        return path.stat().st_mode & 0o777  # replacing: keep the old file's permissions
-    except FileNotFoundError:
-        umask = os.umask(0)
-        os.umask(umask)
-        return 0o666 & ~umask
-
-
 def save_materials(path, mesh_name: str, materials: Sequence[Material]) -> None:
     """Write `materials` for `mesh_name`; the file appears (or is replaced) only once complete.
 
@@ -244,22 +234,8 @@ def save_materials(path, mesh_name: str, materials: Sequence[Material]) -> None:
         _document_values(doc, mesh_name, len(materials))
     except _Invalid as exc:
         raise MaterialFileError(f"{path}: cannot save: {exc}") from None
-    folder = path.parent if str(path.parent) else Path(".")
+    text = _dumps(doc).encode("utf-8")
     try:
-        fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{path.name}.", suffix=".tmp")
+        atomic_write(path, lambda f: f.write(text))
     except OSError as exc:
         raise MaterialFileError(f"{path}: cannot write material file ({exc.strerror})") from None
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(_dumps(doc))
-            f.flush()
-            os.fsync(f.fileno())  # the rename must not land before the data
-        os.chmod(tmp, _file_mode(path))  # mkstemp makes 0600
-        os.replace(tmp, path)
-    except BaseException as exc:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        if isinstance(exc, OSError):
-            raise MaterialFileError(f"{path}: cannot write material file "
-                                    f"({exc.strerror})") from None
-        raise

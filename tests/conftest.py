@@ -54,3 +54,27 @@ def golden(request, on_lavapipe):
         golden_harness.compare(name, image, update=update, **kw)
 
     return check
+
+
+# every GPUDevice factory a frame could call; the per-frame tests assert none is called
+GPU_CREATORS = ("create_buffer", "create_buffer_with_data", "create_texture", "create_sampler",
+                "create_bind_group", "create_bind_group_layout", "create_pipeline_layout",
+                "create_render_pipeline", "create_compute_pipeline", "create_shader_module",
+                "create_query_set", "create_render_bundle_encoder")
+
+
+@pytest.fixture
+def gpu_creations(monkeypatch):
+    """A dict counting calls of each GPUDevice.create_* for the rest of the test."""
+    import wgpu.backends.wgpu_native._api as api
+
+    seen = dict.fromkeys(GPU_CREATORS, 0)
+    for name in GPU_CREATORS:
+        original = getattr(api.GPUDevice, name)
+
+        def counting(self, *a, _name=name, _orig=original, **kw):
+            seen[_name] += 1
+            return _orig(self, *a, **kw)
+
+        monkeypatch.setattr(api.GPUDevice, name, counting)
+    return seen

@@ -6,7 +6,6 @@ import re
 import numpy as np
 import pytest
 import wgpu
-import wgpu.backends.wgpu_native._api as api
 
 from engine import d3dx
 from engine.drawlist import Camera, DrawList, Light, Material, MeshData
@@ -382,27 +381,14 @@ def test_bent_pose_differs_from_bind_pose(stage, method):
     assert np.nonzero(lit(bent))[1].mean() < np.nonzero(lit(bind))[1].mean() - 5
 
 
-CREATORS = ["create_buffer", "create_buffer_with_data", "create_texture", "create_bind_group",
-            "create_bind_group_layout", "create_pipeline_layout", "create_render_pipeline",
-            "create_compute_pipeline", "create_shader_module", "create_render_bundle_encoder"]
-
-
 @pytest.mark.parametrize("method", [SkinMethod.VERTEX_SHADER, SkinMethod.COMPUTE])
-def test_frames_create_no_gpu_object(stage, monkeypatch, method):
-    seen = dict.fromkeys(CREATORS, 0)
-    for name in CREATORS:
-        original = getattr(api.GPUDevice, name)
-
-        def counting(self, *a, _name=name, _orig=original, **kw):
-            seen[_name] += 1
-            return _orig(self, *a, **kw)
-
-        monkeypatch.setattr(api.GPUDevice, name, counting)
+def test_frames_create_no_gpu_object(stage, gpu_creations, method):
+    seen = gpu_creations
     stage.frame(method, bend(stage.BONES, 4.0, 0.0))  # warm-up: pipelines and bundles
     before = dict(seen)
     for i in range(10):
         stage.frame(method, bend(stage.BONES, 4.0, 0.02 * i))
-    assert {k: seen[k] - before[k] for k in CREATORS if seen[k] != before[k]} == {}
+    assert {k: seen[k] - before[k] for k in seen if seen[k] != before[k]} == {}
     stage.target.sync()
 
 
