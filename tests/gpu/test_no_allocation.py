@@ -7,7 +7,6 @@ import pytest
 
 from engine.capture import Capturer, CaptureSpec
 
-
 CHARACTER = str(Path(__file__).resolve().parents[2] / "assets" / "character" / "character.x")
 
 
