@@ -123,6 +123,16 @@ class SceneGpu:
         self.ctx.queue.write_buffer(self.material_buffers[index], 0,
                                     material_record(self.scene.materials[index]).tobytes())
 
+    def set_material(self, index: int, material: Material) -> None:
+        """Replace a material (an edit, or one loaded from a material file). Colours are a buffer
+        write; a new texture makes that material's bind group again (an edit, not per frame)."""
+        old = self.scene.materials[index]
+        self.scene.materials[index] = material
+        self.update_material(index)
+        if material.texture is not old.texture and not material.render_target:
+            view = create_texture(self.ctx.device, material.texture if material.texture else WHITE).create_view()
+            self.material_groups[index] = self._material_group(self.material_buffers[index], view, self.sampler)
+
     def upload_objects(self) -> None:
         n = len(self.scene.instances)
         if n:
