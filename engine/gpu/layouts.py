@@ -19,8 +19,7 @@ FRAME = np.dtype([
 ])
 
 OBJECT = np.dtype([
-    ("world", f4, (4, 4)),
-    ("normal_matrix", f4, (4, 4)),  # inverse transpose of world's upper 3x3
+    ("world", f4, (4, 4)),  # the normal matrix is derived in the shader (frame.wgsl)
 ])
 
 # group 1: per material (uniform + texture + sampler)

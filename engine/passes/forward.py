@@ -19,25 +19,6 @@ from engine.renderstate import RenderState
 DEPTH_FORMAT = wgpu.TextureFormat.depth24plus_stencil8
 
 
-def normal_matrices(worlds: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-    """Normal matrices for row vectors, n' = n · N with N = (M^-1)^T of each world's 3x3.
-
-    Computed as the cofactor matrix times sign(det): equal to (M^-1)^T up to a positive
-    scale, which the shader's normalize() removes; cheaper than inverting and finite even for
-    a degenerate (zero-scale) matrix.
-    """
-    m = worlds[:, :3, :3]
-    r0, r1, r2 = m[:, 0], m[:, 1], m[:, 2]
-    n = np.zeros_like(worlds) if out is None else out
-    n[:, 0, :3] = np.cross(r1, r2)
-    n[:, 1, :3] = np.cross(r2, r0)
-    n[:, 2, :3] = np.cross(r0, r1)
-    det = np.einsum("ij,ij->i", r0, n[:, 0, :3])
-    n[:, :3, :3] *= np.where(det < 0, -1.0, 1.0).astype(n.dtype)[:, None, None]
-    n[:, 3, 3] = 1.0
-    return n
-
-
 def material_record(mat: Material) -> np.ndarray:
     data = np.zeros((), layouts.MATERIAL)
     data["diffuse"] = mat.diffuse
@@ -69,9 +50,8 @@ class SceneGpu:
     def __init__(self, ctx, scene: DrawList):
         self.ctx = ctx
         self.scene = scene
-        # layouts.OBJECT as a plain (N, 2, 4, 4) array: world, normal matrix; no record copies
-        assert layouts.OBJECT.itemsize == 2 * 64
-        self._objects = np.zeros((max(1, len(scene.instances)), 2, 4, 4), np.float32)
+        # layouts.OBJECT is just the world matrix: DrawList.worlds is uploaded as it is
+        assert layouts.OBJECT.itemsize == 64
         self._build(ctx)
         ctx.on_rebuild(self)
 
@@ -84,7 +64,8 @@ class SceneGpu:
         self.material_layout = ctx.pipelines.bind_group_layout("material", MATERIAL_ENTRIES)
         self.meshes = [GpuMesh(device, m) for m in scene.meshes]
         self.object_buffer = device.create_buffer(
-            label="objects", size=self._objects.nbytes, usage=wgpu.BufferUsage.STORAGE | wgpu.BufferUsage.COPY_DST)
+            label="objects", size=max(1, len(scene.instances)) * layouts.OBJECT.itemsize,
+            usage=wgpu.BufferUsage.STORAGE | wgpu.BufferUsage.COPY_DST)
         self.sampler = device.create_sampler(
             label="linear-repeat", address_mode_u="repeat", address_mode_v="repeat",
             mag_filter="linear", min_filter="linear", mipmap_filter="linear")
@@ -134,12 +115,9 @@ class SceneGpu:
             self.material_groups[index] = self._material_group(self.material_buffers[index], view, self.sampler)
 
     def upload_objects(self) -> None:
-        n = len(self.scene.instances)
-        if n:
-            obj = self._objects
-            obj[:n, 0] = self.scene.worlds
-            normal_matrices(self.scene.worlds, obj[:n, 1])
-            self.ctx.queue.write_buffer(self.object_buffer, 0, obj)
+        if self.scene.instances:
+            # no copy when worlds is already contiguous float32 (DrawList keeps it so)
+            self.ctx.queue.write_buffer(self.object_buffer, 0, np.ascontiguousarray(self.scene.worlds, np.float32))
 
 
 class ViewUniforms:

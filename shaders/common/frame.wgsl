@@ -11,8 +11,18 @@ struct Frame {
 
 struct Object {
   world: mat4x4f,
-  normal_matrix: mat4x4f,
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;
 @group(0) @binding(1) var<storage, read> objects: array<Object>;
+
+// Normals of row vectors transform by (M^-1)^T of the world's 3x3; its cofactor matrix equals
+// that up to the positive factor det (sign fixed below), which the caller's normalize() removes.
+// Columns of the WGSL matrix are the D3D rows r0, r1, r2: cofactor rows r1xr2, r2xr0, r0xr1.
+fn normal_matrix(world: mat4x4f) -> mat3x3f {
+  let r0 = world[0].xyz;
+  let r1 = world[1].xyz;
+  let r2 = world[2].xyz;
+  let c = mat3x3f(cross(r1, r2), cross(r2, r0), cross(r0, r1));
+  return c * sign(dot(r0, c[0]));
+}

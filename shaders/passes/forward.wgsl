@@ -37,7 +37,7 @@ fn vs_main(@location(0) pos: vec3f, @location(1) normal: vec3f, @location(2) uv:
   var out: VsOut;
   out.clip = frame.view_proj * wp;
   out.world_pos = wp.xyz;
-  out.normal = (o.normal_matrix * vec4f(n, 0.0)).xyz;
+  out.normal = normal_matrix(o.world) * n;
   out.uv = uv;
   return out;
 }
