@@ -130,10 +130,11 @@ class XScene:
                                            diffuse=tuple(float(c) for c in m.diffuse),
                                            specular=tuple(float(c) for c in m.specular), power=float(m.power),
                                            emissive=tuple(float(c) for c in m.emissive), texture=tex))
-        frame_by_name = {f.name: frame_index[id(f)] for f, _ in xf.walk_frames() if f.name}
-        self.meshes = [self._expand(m, frame_by_name, mat_index) for m in xf.meshes]
+        # a mesh hangs on the frame object holding it (its frame may be unnamed)
+        frame_of = {id(m): frame_index[id(f)] for f, _ in xf.walk_frames() for m in f.meshes}
+        self.meshes = [self._expand(m, frame_of.get(id(m), 0), mat_index) for m in xf.meshes]
 
-    def _expand(self, m, frame_by_name, mat_index) -> XMesh:
+    def _expand(self, m, frame: int, mat_index) -> XMesh:
         corners = triangle_corners(m)
         vert = m.face_indices[corners].astype(np.int64)
         if m.normals is not None and m.normal_indices is not None and len(m.normal_indices) == len(m.face_indices):
@@ -161,7 +162,6 @@ class XScene:
             if not any(mt.name == "default" for mt in self.materials):
                 self.materials.append(Material("default", diffuse=(0.8, 0.8, 0.8, 1.0)))
             subsets.append((len(self.materials) - 1, tris.reshape(-1)))
-        frame = frame_by_name.get(m.frame, 0) if m.frame else 0
         xm = XMesh(m.name or "mesh", frame, source, positions, normals, uvs, subsets)
         if m.skin_weights:
             sws = [SkinWeights(s.bone, s.vertices, s.weights, s.offset) for s in m.skin_weights]

@@ -30,6 +30,8 @@ def build_animation(ctx, obj: DataObject) -> Animation:
             options = AnimationOptions(open=int(v[0]) == 1, linear_positions=int(v[1]) == 1)
     refs = obj.references
     target = refs[0].name if refs else None
+    if refs and target is None:  # { <GUID> }: the frame with that instance GUID
+        target = getattr(ctx.by_guid.get(refs[0].guid), "name", None)
     return Animation(obj.name, target, keys, options, obj.position)
 
 

@@ -18,6 +18,7 @@ from .mesh import build_mesh, fail, members, numbers
 from .model import DEFAULT_TICKS_PER_SECOND, Effect, Frame, Material, TextureRef, XFile
 from .templates import is_standard
 from .textures import resolve, warn_missing
+from .tokens import short
 from .tree import DataObject, Reference, Tree
 
 _IDENTITY = np.eye(4)
@@ -50,7 +51,7 @@ class _Context:
         if target is None and part.name:
             target = self.by_name.get(part.name)
         if target is None:
-            label = part.name or f"<{part.guid}>"
+            label = short(part.name) if part.name else f"<{part.guid}>"
             raise XFileError(self.source, part.position, f"reference {{ {label} }} in "
                              f"{owner.type}: no object has that name")
         return target

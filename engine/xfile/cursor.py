@@ -37,7 +37,7 @@ class Cursor:
 
     def next(self):
         tok = self.peek()
-        self.i += 1
+        self.i = min(self.i + 1, len(self.tokens))  # never past the end: EOF stays EOF
         return tok
 
     def numbers_pending(self) -> bool:
@@ -62,7 +62,7 @@ class Cursor:
             i += 1
         self.i = i
 
-    def _load(self) -> bool:
+    def load_chunk(self) -> bool:
         self.skip_separators()
         tok = self.peek()
         if tok[0] != NUMBERS:
@@ -78,7 +78,7 @@ class Cursor:
                              f"{self.values_left()} numbers follow in the whole file")
         pieces, need = [], n
         while need:
-            if self.k >= len(self.chunk) and not self._load():
+            if self.k >= len(self.chunk) and not self.load_chunk():
                 raise self.error(self.peek()[2], f"{what}: expected {need} more numbers, "
                                  f"found {describe(self.peek())}")
             got = min(len(self.chunk) - self.k, need)
@@ -96,7 +96,7 @@ class Cursor:
         the same numbers copy them once.
         """
         if self.k >= len(self.chunk):
-            self._load()
+            self.load_chunk()
         self.skip_separators()
         if self.peek()[0] != NUMBERS:
             return self.chunk[self.k:]
@@ -142,24 +142,27 @@ class Cursor:
         return self.tokens[i][2] if i < len(self.tokens) else self.stream.end
 
     def convert(self, values: np.ndarray, prim: Primitive, what: str, where) -> np.ndarray:
-        """Numbers as ``prim``'s dtype; ``where(e)`` gives the byte offset of value ``e``."""
-        if prim.kind == "f":
-            with np.errstate(over="ignore"):  # 1e39 as a 32-bit FLOAT is inf, as strtof makes it
-                return values.astype(prim.dtype)
+        """Numbers as ``prim``'s dtype; ``where(e)`` gives the byte offset of value ``e``.
+
+        Runs under load()'s np.errstate: a 32-bit FLOAT of 1e39 is inf, as strtof makes it,
+        and nan or huge values cast to int fail the integer check below.
+        """
         if values.dtype == prim.dtype:
-            return values.copy()  # binary DWORD lists: already exact (and a view of the file)
+            return values.copy()  # binary lists: already exact (and a view of the file)
+        if prim.kind == "f":
+            return values.astype(prim.dtype)
         if values.dtype.kind == "f":
-            with np.errstate(invalid="ignore"):  # nan, inf and huge values fail the == below
-                ints = values.astype(np.int64)
-            if not np.array_equal(ints, values):
-                e = int(np.argmax(ints != values))
+            ints = values.astype(np.int64)
+            bad = ints != values
+            if bad.any():
+                e = int(np.argmax(bad))
                 raise self.error(where(e), f"{what}: expected an integer ({prim.name}), "
                                  f"found {float(values[e]):g}")
         elif prim.lo < 0 and values.dtype == np.uint32:
             ints = values.view(np.int32).astype(np.int64)  # binary lists hold two's complement
         else:
             ints = values.astype(np.int64)
-        if len(ints) and (ints.min() < prim.lo or ints.max() > prim.hi):
+        if len(ints) and (int(ints.min()) < prim.lo or int(ints.max()) > prim.hi):
             e = int(np.argmax((ints < prim.lo) | (ints > prim.hi)))
             raise self.error(where(e), f"{what}: {prim.name} value {ints[e]} is out of range "
                              f"{prim.lo}..{prim.hi}")

@@ -25,17 +25,18 @@ from .tokens import (
     TokenStream,
 )
 
-# whitespace and comments, then one token (or the end)
+# whitespace and comments, then one token (or the end). The skip is possessive: a plain
+# (?:\s+|...)* backtracks exponentially over a long blank run before a bad character.
 _TOKEN = re.compile(rb"""
-(?:[\s\x00]+|//[^\n]*|\#[^\n]*)*
-(?:(?P<num>[-+]?\.?[0-9][-+0-9.eE,;\s]*)
+(?:[\s\x00]++|//[^\n]*+|\#[^\n]*+)*+
+(?:(?P<num>[-+]?\.?[0-9])
 |(?P<name>[A-Za-z_\x80-\xff][A-Za-z0-9_.\-\x80-\xff]*)
 |(?P<str>"[^"]*")
 |(?P<guid><[^<>]*>)
 |(?P<punct>[{}\[\];,.])
 |(?P<end>\Z))
 """, re.VERBOSE)
-_SKIP = re.compile(rb"(?:[\s\x00]+|//[^\n]*|\#[^\n]*)*")
+_SKIP = re.compile(rb"(?:[\s\x00]++|//[^\n]*+|\#[^\n]*+)*+")
 _DIGIT_NAME = re.compile(rb"[0-9A-Za-z_\x80-\xff][A-Za-z0-9_.\-\x80-\xff]*")
 _GUID = re.compile(rb"\s*([0-9A-Fa-f]{8}-[0-9A-Fa-f]{4}-[0-9A-Fa-f]{4}-[0-9A-Fa-f]{4}-[0-9A-Fa-f]{12})\s*")
 _PUNCT = {ord("{"): OBRACE, ord("}"): CBRACE, ord("["): OBRACKET, ord("]"): CBRACKET,
@@ -43,6 +44,9 @@ _PUNCT = {ord("{"): OBRACE, ord("}"): CBRACE, ord("["): OBRACKET, ord("]"): CBRA
 # names are ASCII letters, digits, _ - . and any Latin-1 letter byte (exporters write umlauts)
 _IDENT_START = [c >= 0x80 or chr(c).isalpha() or chr(c) == "_" for c in range(256)]
 _RUN_SEPARATORS = b" \t\r\n\f\v,;"
+# bytes that may continue a numeric run map to 0, all others to 1: a run ends at the next 1,
+# found with one memchr-speed bytes.find instead of a regex stepping through megabytes
+_RUN_END = bytes(0 if c in b"-+0123456789.eE" + _RUN_SEPARATORS else 1 for c in range(256))
 
 
 def lex_text(data: bytes, source: str, float_bits: int = 32, start: int = 16,
@@ -51,6 +55,7 @@ def lex_text(data: bytes, source: str, float_bits: int = 32, start: int = 16,
     spans: dict[int, tuple[int, int]] = {}  # token index -> numeric run span
     stream = TokenStream(source, tokens, float_bits, len(data), None, text=data, inflated=inflated)
     match = _TOKEN.match
+    ends = data.translate(_RUN_END)
     pos, end = start, len(data)
     while True:
         m = match(data, pos)
@@ -61,6 +66,8 @@ def lex_text(data: bytes, source: str, float_bits: int = 32, start: int = 16,
         pos = m.start(kind)
         stop = m.end()
         if kind == "num":
+            stop = ends.find(1, stop)
+            stop = end if stop < 0 else stop
             if stop < end and _IDENT_START[data[stop]]:
                 # "3;effect" or "1Bone": the run's last word belongs to a name that follows
                 cut = max(data.rfind(bytes((c,)), pos, stop) for c in _RUN_SEPARATORS)
@@ -102,7 +109,8 @@ def lex_text(data: bytes, source: str, float_bits: int = 32, start: int = 16,
 
 def _fill_numbers(data, tokens, spans, stream):
     order = list(spans)
-    runs = [data[s:e] for s, e in spans.values()]
+    view = memoryview(data)  # runs as views: joining them is the only copy
+    runs = [view[s:e] for s, e in spans.values()]
     try:
         arrays = numbers.parse_runs(runs)
     except numbers.BadNumber as bad:

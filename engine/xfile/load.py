@@ -4,6 +4,8 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+import numpy as np
+
 from .build import build
 from .errors import XFileError
 from .header import HEADER_SIZE, read_header
@@ -15,8 +17,19 @@ from .parse import parse_stream
 from .tree import Tree
 
 
+def _quiet():
+    """numpy's own checks off while loading: every check the loader needs is explicit, and the
+    caller's np.seterr (tests raise on everything) must not turn a huge float into an error."""
+    return np.errstate(over="ignore", invalid="ignore", divide="ignore", under="ignore")
+
+
 def read_tree(data: bytes, source: str = "<bytes>") -> Tree:
     """The data-object tree of a .x file's bytes (no typed build)."""
+    with _quiet():
+        return _read_tree(data, source)
+
+
+def _read_tree(data: bytes, source: str) -> Tree:
     header = read_header(data, source)
     body = data
     if header.compressed:
@@ -45,5 +58,6 @@ def load(source: str | os.PathLike | bytes | bytearray | memoryview, *,
             raise XFileError(name, None, f"cannot read the file: {exc.strerror or exc}") from None
         if base_dir is None:
             base_dir = path.parent
-    tree = read_tree(data, name)
-    return build(tree, Path(base_dir) if base_dir is not None else None)
+    with _quiet():
+        tree = _read_tree(data, name)
+        return build(tree, Path(base_dir) if base_dir is not None else None)

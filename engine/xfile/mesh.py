@@ -11,12 +11,15 @@ import numpy as np
 
 from .errors import XFileError, warn
 from .model import Mesh, SkinHeader, SkinWeights, VertexElement
+from .tokens import short
 from .tree import DataObject
 from .vertex_data import decode_decl, decode_fvf
 
+_MAX_DEFAULT_MATERIALS = 256  # stand-ins for materials a MeshMaterialList counts but omits
+
 
 def fail(ctx, obj: DataObject, message: str) -> XFileError:
-    label = f"{obj.type} '{obj.name}'" if obj.name else obj.type
+    label = f"{short(obj.type)} '{short(obj.name)}'" if obj.name else short(obj.type)
     return XFileError(ctx.source, obj.position, f"{label}: {message}")
 
 
@@ -141,9 +144,14 @@ def _material_list(ctx, obj, mesh):
         fill = ids[-1] if len(ids) else 0
         ids = np.concatenate([ids, np.full(nfaces - len(ids), fill, np.uint32)])
     if len(materials) < count:
+        # defaults only for the ids faces use: nMaterials alone never allocates anything
+        used = int(ids.max()) + 1 if len(ids) else 0
+        if used > len(materials) + _MAX_DEFAULT_MATERIALS:
+            raise fail(ctx, obj, f"faces use material {used - 1}, but only {len(materials)} "
+                       f"of the {count} materials follow")
         warn(f"{ctx.source}:{obj.position}: nMaterials is {count} but {len(materials)} "
-             "materials follow; the rest use a default white material")
-        materials += [ctx.default_material() for _ in range(count - len(materials))]
+             "materials follow; faces that use the missing ones get a default white material")
+        materials += [ctx.default_material() for _ in range(used - len(materials))]
     mesh.material_ids, mesh.materials = ids, materials
 
 

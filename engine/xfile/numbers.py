@@ -17,9 +17,8 @@ parser; a malformed number is then located run by run for the error message.
 from __future__ import annotations
 
 import re
+import threading
 import warnings
-from concurrent.futures import ThreadPoolExecutor
-from functools import cache
 
 import numpy as np
 
@@ -31,6 +30,7 @@ _FLOATS = bytes.maketrans(_SEPARATORS, b" " * len(_SEPARATORS))
 _POW10 = 10 ** np.arange(19, dtype=np.int64)
 _INT64_MAX = np.iinfo(np.int64).max
 _THREADED_BYTES = 1 << 20
+_RAISES = np.lib.NumpyVersion(np.__version__) >= "2.0.0"  # fromstring raises on bad data
 _WORD = re.compile(rb"[^\s,;]+")
 
 
@@ -42,8 +42,8 @@ class BadNumber(Exception):
         self.run, self.offset, self.text = run, offset, text
 
 
-def parse_runs(runs: list[bytes]) -> list[np.ndarray]:
-    """Parse each run (bytes of numbers and separators) into a float64 array."""
+def parse_runs(runs: list) -> list[np.ndarray]:
+    """Parse each run (bytes or memoryview of numbers and separators) into a float64 array."""
     if not runs:
         return []
     joined = b" ! ".join(runs)
@@ -56,11 +56,21 @@ def parse_runs(runs: list[bytes]) -> list[np.ndarray]:
     return result
 
 
+def _parse(buf: bytes, dtype):
+    """np.fromstring that fails on anything unparsable (numpy 1.x only warned and stopped)."""
+    if _RAISES:
+        return np.fromstring(buf, dtype=dtype, sep=" ")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", DeprecationWarning)
+        try:
+            return np.fromstring(buf, dtype=dtype, sep=" ")
+        except DeprecationWarning as exc:
+            raise ValueError(str(exc)) from None
+
+
 def _ints(buf: bytes):
     try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            return np.fromstring(buf, dtype=np.int64, sep=" ")
+        return _parse(buf, np.int64)
     except ValueError:
         return None
 
@@ -72,10 +82,15 @@ def _mantissa(joined: bytes):
 
 def _fast(joined: bytes):
     # numpy parses without the GIL: on big files the two passes run on two cores
-    if len(joined) >= _THREADED_BYTES:
-        pending = _pool().submit(_mantissa, joined)
+    if len(joined) >= _THREADED_BYTES and _RAISES:
+        result = []
+        # a thread per call, not a pool: nothing to go stale in a forked child
+        worker = threading.Thread(target=lambda: result.append(_mantissa(joined)),
+                                  name="xfile-numbers", daemon=True)
+        worker.start()
         layout = _ints(joined.translate(_LAYOUT))
-        points, mantissa = pending.result()
+        worker.join()
+        points, mantissa = result[0]
     else:
         points, mantissa = _mantissa(joined)
         layout = _ints(joined.translate(_LAYOUT))
@@ -101,11 +116,6 @@ def _fast(joined: bytes):
     return [pieces[0]] + [p[1:] for p in pieces[1:]]
 
 
-@cache
-def _pool() -> ThreadPoolExecutor:
-    return ThreadPoolExecutor(max_workers=1, thread_name_prefix="xfile-numbers")
-
-
 def _five_by_exponent() -> np.ndarray:
     """Biased float64 exponent of 5 * 10**m -> 5 * 10**m (0 for every other exponent)."""
     table = np.zeros(2048, np.int64)
@@ -122,9 +132,7 @@ def _slow(runs: list[bytes]):
     out = []
     for run in runs:
         try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                out.append(np.fromstring(run.translate(_FLOATS), dtype=np.float64, sep=" "))
+            out.append(_parse(bytes(run).translate(_FLOATS), np.float64))
         except ValueError:
             return None
     return out

@@ -24,6 +24,7 @@ from .tokens import (
     STRING,
     TEMPLATE,
     describe,
+    short,
 )
 from .tree import DataObject, Guid, Reference, Tree
 from .values import ValueReader
@@ -31,22 +32,21 @@ from .values import ValueReader
 MAX_DEPTH = 256  # objects nested deeper than this are rejected (real skeletons stay below 100)
 
 
-def parse_stream(stream, header: Header | None = None, standard: bool = False) -> Tree:
-    return _Parser(stream, standard).parse(header)
+def parse_stream(stream, header: Header | None = None) -> Tree:
+    return _Parser(stream).parse(header)
 
 
 def _label(obj: DataObject) -> str:
-    return f"{obj.type} '{obj.name}'" if obj.name else obj.type
+    return f"{short(obj.type)} '{short(obj.name)}'" if obj.name else short(obj.type)
 
 
 class _Parser:
-    def __init__(self, stream, standard: bool):
+    def __init__(self, stream):
         self.stream = stream
         self.cur = Cursor(stream)
         self.declared: dict[str, Template] = {}
         self.templates = Templates(self.declared, stream.float_bits, stream.source)
         self.reader = ValueReader(self.cur, self.templates)
-        self.standard = standard
 
     def fail(self, tok, expected: str):
         return self.cur.error(tok[2], f"expected {expected}, found {describe(tok)}")
@@ -115,7 +115,8 @@ class _Parser:
             name = cur.next()[1]
         brace = cur.next()
         if brace[0] != OBRACE:
-            raise self.fail(brace, f"'{{' to open {type_tok[1]}{' ' + name if name else ''}")
+            label = f"{short(type_tok[1])}{' ' + short(name) if name else ''}"
+            raise self.fail(brace, f"'{{' to open {label}")
         guid = cur.next()[1] if cur.peek()[0] == GUID else None
         template = self.templates.get(type_tok[1])
         obj = DataObject(type_tok[1], name, guid, template, self.stream.position(type_tok[2]))

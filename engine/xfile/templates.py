@@ -184,7 +184,7 @@ def standard_templates() -> dict[str, Template]:
     from .parse import parse_stream
     from .standard import TEXT
 
-    tree = parse_stream(lex_text(TEXT, "<standard templates>"), standard=True)
+    tree = parse_stream(lex_text(TEXT, "<standard templates>"))
     return tree.templates
 
 

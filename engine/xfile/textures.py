@@ -21,6 +21,7 @@ import numpy as np
 from .errors import warn
 
 FALLBACK_SIZE = 64
+_MAX_PARTS = 16
 _CHECKER = 8  # pixels per checker square
 
 
@@ -30,6 +31,7 @@ def resolve(name: str, base_dir: Path | None) -> Path | None:
     parts = [p for p in re.split(r"[\\/]+", name) if p not in ("", ".")]
     if parts and re.fullmatch(r"[A-Za-z]:", parts[0]):
         parts = parts[1:]  # a Windows drive
+    parts = parts[-_MAX_PARTS:]  # real paths are short; a hostile one must not cost k**2
     listings: dict[Path, dict[str, str]] = {}
     for first in range(len(parts)):
         found = _find(Path(base_dir), parts[first:], listings)

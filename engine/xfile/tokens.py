@@ -25,16 +25,20 @@ PUNCT_TEXT = {OBRACE: "{", CBRACE: "}", OBRACKET: "[", CBRACKET: "]", DOT: ".", 
               SEMICOLON: ";"}
 
 
+def short(text: str, limit: int = 40) -> str:
+    """Names and strings as error messages quote them: at most ``limit`` characters."""
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
 def describe(token) -> str:
     """How an error message names a token: "'}'", "name 'Frame'", "number 3", ..."""
     kind, value, _ = token
     if kind == EOF:
         return "end of file"
     if kind == NAME:
-        return f"name '{value}'"
+        return f"name '{short(value)}'"
     if kind == STRING:
-        text = value if len(value) <= 40 else value[:37] + "..."
-        return f'string "{text}"'
+        return f'string "{short(value)}"'
     if kind == GUID:
         return f"GUID <{value}>"
     if kind == NUMBERS:

@@ -31,7 +31,7 @@ class ValueReader:
             name = f"{what}.{member.name}"
             if not member.dims:
                 if cur.k >= len(cur.chunk):
-                    cur._load()
+                    cur.load_chunk()
                 marks[member.name] = cur.mark()
                 scope[member.name] = self._single(prim, sub, name)
                 continue
@@ -64,7 +64,7 @@ class ValueReader:
 
     def _scalar(self, prim: Primitive, what: str):
         cur = self.cur
-        if cur.k >= len(cur.chunk) and not cur._load():
+        if cur.k >= len(cur.chunk) and not cur.load_chunk():
             raise cur.error(cur.peek()[2], f"{what}: expected a number ({prim.name}), "
                             f"found {describe(cur.peek())}")
         value = float(cur.chunk[cur.k])
@@ -82,7 +82,8 @@ class ValueReader:
             cur.skip_separators()
         tok = cur.peek()
         if cur.k < len(cur.chunk) or tok[0] != STRING:
-            found = f"number {float(cur.chunk[cur.k]):g}" if cur.k < len(cur.chunk) else describe(tok)
+            pending = cur.k < len(cur.chunk)
+            found = f"number {float(cur.chunk[cur.k]):g}" if pending else describe(tok)
             raise cur.error(cur.pending_offset(), f"{what}: expected a string, found {found}")
         cur.next()
         return tok[1]
@@ -108,64 +109,65 @@ class ValueReader:
     def _records(self, layout: Layout, n: int, what: str) -> dict:
         items, counters = flatten(layout)
         if n == 0:
-            return _nest((path, np.zeros((0,) + (shape if not var else (width,) * (width > 1)),
-                                         prim.dtype)) for path, prim, width, _s, var, shape, _c, _u in items)
+            return _nest((item.path, np.zeros(_column_shape(item, 0), item.prim.dtype))
+                         for item in items)
         cur = self.cur
         window = cur.window()
         mark = cur.mark()
-        starts, lengths, size = _walk(self, items, counters, window, 0, mark, what, 0)
+        starts, lengths, size = _walk(cur, items, counters, window, 0, mark, what, 0)
         uniform = n * size <= len(window) and all(
             np.all(window[starts[j]:starts[j] + n * size:size] == window[starts[j]])
             for j in counters)
-        if uniform:
+        gathered = []
+        if uniform:  # every record laid out like the first: strided views
             block = window[:n * size].reshape(n, size)
-            gathered = []
             for j, item in enumerate(items):
                 col = block[:, starts[j]:starts[j] + lengths[j]]
-                base, stride = starts[j], lengths[j]
-                where = _strided(cur, mark, size, base, stride)
-                gathered.append((item, col, where))
+                gathered.append((item, col, _strided(cur, mark, size, starts[j], lengths[j])))
             used = n * size
-        else:
+        else:  # find each record's start, then one fancy index per leaf
             offs = np.empty((n, len(items)), np.int64)
             lens = np.empty((n, len(items)), np.int64)
             p = 0
             for i in range(n):
-                o, ln, p = _walk(self, items, counters, window, p, mark, what, i)
+                o, ln, p = _walk(cur, items, counters, window, p, mark, what, i)
                 offs[i], lens[i] = o, ln
-            gathered = []
             for j, item in enumerate(items):
                 index = ranges(offs[:, j], lens[:, j])
                 gathered.append((item, window[index], _indexed(cur, mark, index)))
             used = p
         columns = []
-        for (path, prim, width, _spec, var, shape, _c, _u), col, where in gathered:
-            values = cur.convert(col.reshape(-1), prim, f"{what}.{'.'.join(path)}", where)
-            values = values.reshape((-1, width) if var and width > 1 else
-                                    ((-1,) if var else (n,) + shape))
-            columns.append((path, values))
+        for item, col, where in gathered:
+            values = cur.convert(col.reshape(-1), item.prim, f"{what}.{'.'.join(item.path)}", where)
+            columns.append((item.path, values.reshape(_column_shape(item, n))))
         cur.skip(used)
         return _nest(columns)
 
 
-def _walk(reader, items, counters, window, p, mark, what, record):
-    """Offsets and lengths of one record's items starting at ``p``; returns the end too."""
-    cur = reader.cur
+def _column_shape(item, n: int) -> tuple:
+    """A fixed leaf is (n, *shape); a variable one is all records' values, flat."""
+    if not item.var:
+        return (n,) + item.shape
+    rows = -1 if n else 0  # no records: an empty column, not a reshape
+    return (rows, item.width) if item.width > 1 else (rows,)
+
+
+def _walk(cur, items, counters, window, p, mark, what, record):
+    """Offsets and lengths of one record's leaves starting at ``p``; returns the end too."""
     starts, lengths, counts = [], [], {}
-    for j, (path, prim, width, spec, *_rest) in enumerate(items):
-        length = width
-        for s in spec:
+    for j, item in enumerate(items):
+        length = item.width
+        for s in item.spec:
             length *= counts[s[1]] if isinstance(s, tuple) else s
         if p + length > len(window):
-            # point at what stands where the numbers run out
-            found = cur.peek()
-            raise cur.error(found[2], f"{what}[{record}].{'.'.join(path)}: expected {length} "
-                            f"numbers, found {len(window) - p} before {describe(found)}")
-        if j in counts or j in counters:
+            found = cur.peek()  # point at what stands where the numbers run out
+            raise cur.error(found[2], f"{what}[{record}].{'.'.join(item.path)}: expected "
+                            f"{length} numbers, found {len(window) - p} before {describe(found)}")
+        if j in counters:
             value = float(window[p])
-            if not (value.is_integer() and 0 <= value <= prim.hi):
-                raise cur.error(cur.offset_of(mark, p), f"{what}[{record}].{'.'.join(path)}: "
-                                f"expected a count ({prim.name}), found {value:g}")
+            if not (value.is_integer() and 0 <= value <= item.prim.hi):
+                raise cur.error(cur.offset_of(mark, p), f"{what}[{record}].{'.'.join(item.path)}"
+                                f": expected a count ({item.prim.name}), found {value:g}")
             counts[j] = int(value)
         starts.append(p)
         lengths.append(length)

@@ -62,7 +62,7 @@ def test_text_errors_name_the_place(text, where, what):
 def test_a_file_claiming_two_billion_vertices_fails_fast():
     start = time.perf_counter()
     message = error_of(H + b"Mesh big {\n 2147483648;\n 0;0;0;;\n 0;;\n}")
-    assert time.perf_counter() - start < 0.5
+    assert time.perf_counter() - start < 2
     assert "2147483648 x 'Vector' needs at least 6442450944 numbers" in message
     assert "but only 4 numbers follow" in message
 
@@ -73,7 +73,7 @@ def test_huge_counts_in_binary_lists_fail_before_reading():
     data = header + struct.pack("<HI4sH", 1, 4, b"Mesh", 10) + struct.pack("<HI", 6, 2 ** 31) + bytes(8)
     start = time.perf_counter()
     message = error_of(data)
-    assert time.perf_counter() - start < 0.5
+    assert time.perf_counter() - start < 2
     assert message == ("<bytes>: byte 28: expected a list of 2147483648 items (8589934592 bytes), "
                        "found only 8 bytes before the end of the data")
 

@@ -1,4 +1,4 @@
-"""Fuzz: whatever the bytes, load() returns or raises XFileError, and finishes quickly.
+"""Fuzz: whatever the bytes, load() returns or raises XFileError, quickly and in bounded memory.
 
 Byte-level mutations of real files (bit flips, truncations, inserted and deleted braces, huge
 counts, deep nesting, mutated inflated payloads re-compressed) and token soup from the .x
@@ -8,6 +8,7 @@ vocabulary. Default: a few hundred cases. Long run: XFRAME_FUZZ_CASES=100000 (3/
 from __future__ import annotations
 
 import os
+import resource
 import signal
 import struct
 import time
@@ -25,15 +26,16 @@ from engine.xfile.mszip import deflate, inflate
 
 CASES = int(os.environ.get("XFRAME_FUZZ_CASES", "400"))
 LIMIT_S = 5.0  # per case; real cases take milliseconds
+MEMORY_B = 1 << 30  # per case, over what the test process already uses
 
 INLINE = [
-    b"xof 0303txt 0032\nFrame R { FrameTransformMatrix { 1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1;; }\n"
-    b" Mesh m { 4; 0;0;0;, 1;0;0;, 1;1;0;, 0;1;0;; 2; 3;0,1,2;, 3;0,2,3;;\n"
-    b"  MeshNormals { 1; 0;0;1;; 2; 3;0,0,0;, 3;0,0,0;; }\n"
-    b"  MeshTextureCoords { 4; 0;0;, 1;0;, 1;1;, 0;1;; }\n"
-    b"  MeshMaterialList { 1; 2; 0, 0;; Material { 1;1;1;1;; 0; 0;0;0;; 0;0;0;; } }\n"
-    b"  SkinWeights { \"R\"; 2; 0, 1; 0.5, 0.5; 1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1;; } } }\n"
-    b"AnimationSet { Animation { { R } AnimationKey { 2; 2; 0;3;0,0,0;;, 9;3;1,1,1;;; } } }\n",
+    (b"xof 0303txt 0032\nFrame R { FrameTransformMatrix { 1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1;; }\n"
+     b" Mesh m { 4; 0;0;0;, 1;0;0;, 1;1;0;, 0;1;0;; 2; 3;0,1,2;, 3;0,2,3;;\n"
+     b"  MeshNormals { 1; 0;0;1;; 2; 3;0,0,0;, 3;0,0,0;; }\n"
+     b"  MeshTextureCoords { 4; 0;0;, 1;0;, 1;1;, 0;1;; }\n"
+     b"  MeshMaterialList { 1; 2; 0, 0;; Material { 1;1;1;1;; 0; 0;0;0;; 0;0;0;; } }\n"
+     b"  SkinWeights { \"R\"; 2; 0, 1; 0.5, 0.5; 1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1;; } } }\n"
+     b"AnimationSet { Animation { { R } AnimationKey { 2; 2; 0;3;0,0,0;;, 9;3;1,1,1;;; } } }\n"),
 ]
 # small corpus files (and the head of a large one) keep each case in milliseconds
 CORPUS = ["assimp/test.x", "assimp/test_cube_text.x", "assimp/test_cube_binary.x",
@@ -72,9 +74,23 @@ def time_limit(seconds: float):
         signal.signal(signal.SIGALRM, old)
 
 
+@contextmanager
+def memory_limit(extra: int):
+    """Address space capped at what the process uses now + ``extra``: a count that allocates
+    without bound fails this case with MemoryError instead of the machine killing the run."""
+    soft, hard = resource.getrlimit(resource.RLIMIT_AS)
+    with open("/proc/self/statm") as f:
+        used = int(f.read().split()[0]) * resource.getpagesize()
+    resource.setrlimit(resource.RLIMIT_AS, (used + extra, hard))
+    try:
+        yield
+    finally:
+        resource.setrlimit(resource.RLIMIT_AS, (soft, hard))
+
+
 def check(data: bytes) -> None:
     start = time.perf_counter()
-    with time_limit(LIMIT_S * 2), warnings.catch_warnings():
+    with time_limit(LIMIT_S * 2), memory_limit(MEMORY_B), warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
             load(data)
@@ -88,7 +104,7 @@ HUGE = [b"4294967295", b"2147483648", b"99999999999", b"65536", b"1e30", b"-1"]
 
 def mutate(data: bytes, draw) -> bytes:
     kind = draw(st.sampled_from(["flip", "truncate", "insert_brace", "delete_brace", "huge",
-                                 "nest", "slice", "dword", "inflated"]))
+                                 "nest", "slice", "dword", "blank", "inflated"]))
     n = len(data)
     at = draw(st.integers(0, max(n - 1, 0)))
     if kind == "flip":
@@ -117,6 +133,9 @@ def mutate(data: bytes, draw) -> bytes:
         depth = draw(st.integers(100, 5000))
         head = data[:16] if len(data) >= 16 else b"xof 0303txt 0032"
         return head + b"Frame a {" * depth + data[16:] + b"}" * draw(st.integers(0, depth))
+    if kind == "blank":  # long whitespace or comment runs, then whatever follows
+        run = draw(st.sampled_from([b" ", b"\n", b"\t ", b"// c\n", b"#\n"]))
+        return data[:at] + run * draw(st.integers(1, 20000)) + data[at:]
     if kind == "slice":
         b = draw(st.integers(at, n))
         return data[:at] + data[at:b] * draw(st.integers(0, 3)) + data[b:]

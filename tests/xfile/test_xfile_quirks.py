@@ -186,3 +186,43 @@ def test_exponents_and_odd_number_forms():
     text = H + b"Header { 1; 2; 3; } Material { 1e0;.5;-.25;+1.;; 1.5E+2; 0;0;0;; 0;0;0;; }"
     material = load(text).materials[0]
     assert material.diffuse.tolist() == [1, 0.5, -0.25, 1] and material.power == 150
+
+
+def test_effect_instance_parameters():
+    text = H + b"""Material glass { 1;1;1;1;; 0; 0;0;0;; 0;0;0;;
+ EffectInstance { "Distorters.fx";
+  EffectParamString { "DisplacementMap"; "PrivacyGlass.png"; }
+  EffectParamFloats { "Tint"; 3; 0.5, 0.25, 1.0; }
+  EffectParamDWord { "Passes"; 2; }
+  EffectDWord { 7; }
+ }
+}"""
+    effect = load(text).materials[0].effect
+    assert effect.filename == "Distorters.fx"
+    assert effect.params["DisplacementMap"] == "PrivacyGlass.png"
+    assert effect.params["Tint"].tolist() == [0.5, 0.25, 1.0] and effect.params["Passes"] == 2
+    assert effect.params["#3"] == 7  # the old templates carry no name: by position
+
+
+def test_fvf_and_decl_data_decode_per_vertex_attributes():
+    uv = np.array([[0, 0], [1, 0], [0, 1]], np.float32).view(np.uint32).reshape(-1)
+    color = [0xFF102030] * 3  # D3DCOLOR ARGB
+    fvf = b" FVFData { 256; 6; " + ",".join(map(str, uv)).encode() + b";; }\n"
+    decl = (b" DeclData { 1; 4;0;10;0;; 3; " + ",".join(map(str, color)).encode() + b";; }\n")
+    text = H + b"Mesh m { 3; 0;0;0;, 1;0;0;, 0;1;0;; 1; 3;0,1,2;;\n" + fvf + decl + b"}"
+    mesh = load(text).meshes[0]
+    assert mesh.attributes["fvf.texcoord0"].tolist() == uv.view(np.float32).reshape(3, 2).tolist()
+    assert np.allclose(mesh.attributes["color0"][0], [0x10 / 255, 0x20 / 255, 0x30 / 255, 1])
+    assert [(e.type, e.usage) for e in mesh.vertex_elements] == [(4, 10)]
+
+
+def test_animation_target_by_guid_and_mesh_instanced_by_reference():
+    text = H + b"""Mesh shared { 3; 0;0;0;, 1;0;0;, 0;1;0;; 1; 3;0,1,2;; }
+Frame A { <AAAAAAAA-0000-0000-0000-000000000001> { shared } }
+Frame B { { shared } }
+AnimationSet { Animation { { <AAAAAAAA-0000-0000-0000-000000000001> } AnimationKey { 1; 1; 0;3;2,2,2;;; } } }
+"""
+    xf = load(text)
+    (mesh,) = xf.meshes
+    assert xf.frames[0].meshes == [mesh] and xf.frames[1].meshes == [mesh]
+    assert xf.animation_sets[0].animations[0].target == "A"

@@ -5,6 +5,8 @@ import warnings
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from xcorpus import corpus_files, corpus_path
 
 from engine.xfile import load, read_tree
@@ -85,8 +87,8 @@ def test_round_trip_of_every_corpus_file(name, fmt):
 
 
 @pytest.mark.parametrize("name", ["assimp/test_cube_binary.x", "dxsdk/teapot.x"])
-def test_binary_writer_reproduces_d3dx_binary_files_byte_for_byte(name):
-    data = corpus_path(name).read_bytes()
+def test_binary_writer_reproduces_d3dx_binary_files_byte_for_byte(name, corpus):
+    data = (corpus / name).read_bytes()
     assert write_binary(read_tree(data)) == data
 
 
@@ -122,3 +124,34 @@ def test_infinity_round_trips_and_nan_is_refused():
     tree.objects[0].values["power"] = float("nan")
     with pytest.raises(ValueError, match="NaN"):
         write_text(tree)
+
+
+@st.composite
+def meshes(draw):
+    nv = draw(st.integers(1, 12))
+    floats = st.floats(-1e6, 1e6, allow_nan=False, width=32)
+    verts = [[draw(floats) for _ in range(3)] for _ in range(nv)]
+    faces = [[draw(st.integers(0, nv - 1)) for _ in range(draw(st.integers(0, 6)))]
+             for _ in range(draw(st.integers(0, 8)))]
+    keys = [(t, [draw(floats) for _ in range(4)])
+            for t in sorted(draw(st.lists(st.integers(0, 2 ** 32 - 1), max_size=5)))]
+    return verts, faces, keys
+
+
+def _mesh_text(verts, faces, keys) -> bytes:
+    def num(x):
+        return repr(float(x))
+    v = ",".join(";".join(map(num, p)) + ";" for p in verts) + ";"
+    f = ",".join(f"{len(face)};" + ",".join(map(str, face)) + ";" for face in faces) + ";"
+    k = ",".join(f"{t};4;" + ",".join(map(num, q)) + ";;" for t, q in keys) + ";"
+    return (f"xof 0303txt 0032\nFrame F {{ Mesh m {{ {len(verts)}; {v} {len(faces)}; {f} }} }}\n"
+            f"AnimationSet {{ Animation {{ {{ F }} AnimationKey {{ 0; {len(keys)}; {k} }} }} }}\n"
+            ).encode()
+
+
+@settings(max_examples=150, deadline=None)
+@given(meshes())
+def test_writers_round_trip_generated_meshes(case):
+    original = read_tree(_mesh_text(*case))
+    for writer in WRITERS.values():
+        assert_same(original.objects, read_tree(writer(original)).objects)
