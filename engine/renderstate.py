@@ -155,6 +155,18 @@ def _float(lo=-math.inf, hi=math.inf):
     return norm
 
 
+def _planes(name, value):
+    """Up to 6 planes (a, b, c, d), world space; stored as exactly 6 (missing ones are zero)."""
+    try:
+        planes = [tuple(float(c) for c in p) for p in value]
+    except (TypeError, ValueError):
+        raise RenderStateError(f"{name}={_show(value)}: expected up to 6 planes (a, b, c, d)") from None
+    if len(planes) > MAX_CLIP_PLANES or any(len(p) != 4 or not all(map(math.isfinite, p)) for p in planes):
+        raise RenderStateError(f"{name}={_show(value)}: expected up to 6 planes of 4 finite numbers")
+    return tuple(planes) + ((0.0, 0.0, 0.0, 0.0),) * (MAX_CLIP_PLANES - len(planes))
+
+
+MAX_CLIP_PLANES = 6  # D3DMAXUSERCLIPPLANES
 _CMPV, _OPV, _FOGV = _enum(D3DCMP), _enum(D3DSTENCILOP), _enum(D3DFOG)
 _RULES = {
     "ZENABLE": _zenable, "ZWRITEENABLE": _bool, "ZFUNC": _CMPV, "CULLMODE": _enum(D3DCULL),
@@ -174,6 +186,7 @@ _RULES = {
     "SRGBWRITEENABLE": _bool, "MULTISAMPLEANTIALIAS": _bool,
     "DEPTHBIAS": _float(), "SLOPESCALEDEPTHBIAS": _float(),
     "CLIPPLANEENABLE": _dword(0x3F),  # D3DCLIPPLANE0..5
+    "CLIPPLANES": _planes,  # what IDirect3DDevice9::SetClipPlane sets: not a D3DRS state in D3D9
 }
 
 
@@ -219,6 +232,9 @@ class RenderState:
     DEPTHBIAS: float = 0.0
     SLOPESCALEDEPTHBIAS: float = 0.0
     CLIPPLANEENABLE: int = 0
+    # SetClipPlane's planes, world space as in the fixed-function pipeline: a point p is kept
+    # where a*x + b*y + c*z + d >= 0. A uniform, so changing them never changes the pipeline.
+    CLIPPLANES: tuple = ()
 
     def __post_init__(self):
         for f in fields(self):
@@ -489,4 +505,7 @@ def uniform_values(state: RenderState) -> np.ndarray:
     params["fog_start"], params["fog_end"] = s.FOGSTART, s.FOGEND
     params["fog_density"] = s.FOGDENSITY
     params["alpha_ref"] = s.ALPHAREF / 255.0
+    enabled = [s.CLIPPLANES[i] for i in range(MAX_CLIP_PLANES) if s.CLIPPLANEENABLE >> i & 1]
+    for k, plane in enumerate(enabled):  # packed in bit order, as shader_defines counts them
+        params[f"clip{k}"] = plane
     return params

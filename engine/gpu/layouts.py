@@ -52,6 +52,7 @@ RENDER_PARAMS = np.dtype([
     ("fog_end", f4),
     ("fog_density", f4),
     ("alpha_ref", f4),  # D3DRS_ALPHAREF / 255
+    *[(f"clip{i}", f4, 4) for i in range(6)],  # enabled user clip planes, packed in bit order
 ])
 GROUP_RENDER, BINDING_RENDER_PARAMS = 2, 0
 WGSL_STRUCTS["RenderParams"] = RENDER_PARAMS

@@ -1,9 +1,11 @@
 // Forward pass: lit (or unlit) textured geometry, with the D3D9 render-state variants
-// ALPHA_TEST (alpha test) and FOG (FOG_MODE linear/exp/exp2, FOG_RANGE) from engine.renderstate.
+// ALPHA_TEST (alpha test), FOG (FOG_MODE linear/exp/exp2, FOG_RANGE) and CLIP_PLANES (user clip
+// planes) from engine.renderstate.
 #include "common/frame.wgsl"
 #include "common/material.wgsl"
 #include "common/lighting.wgsl"
 #include "common/alphatest.wgsl"
+#include "common/clip.wgsl"
 #ifdef FOG
 #include "common/fog.wgsl"
 #endif
@@ -44,6 +46,7 @@ fn vs_main(@location(0) pos: vec3f, @location(1) normal: vec3f, @location(2) uv:
 
 @fragment
 fn fs_main(in: VsOut) -> @location(0) vec4f {
+  clip_test(in.world_pos);
   let base = material.diffuse * textureSample(diffuse_map, diffuse_sampler, in.uv);
   alpha_test(base.a);
   var rgb = base.rgb;

@@ -54,3 +54,29 @@ def test_changing_state_reuses_pipelines(gpu):
         r.render(tgt.output, W, H)
     assert gpu.pipelines.pipelines_created == before
     assert r.main_pass.bundles_recorded == bundles
+
+
+def test_user_clip_plane_removes_geometry_behind_it(gpu):
+    from engine import d3dx
+    from engine.scenes.demo import build
+
+    plain = render(gpu)
+    # keep x >= 0: the crate (x = -1.2) goes, the ball (x = +1.0) stays
+    clipped = render(gpu, RenderState(CLIPPLANEENABLE=0b100, CLIPPLANES=[(0, 0, 0, 0), (0, 0, 0, 0),
+                                                                            (1.0, 0.0, 0.0, 0.0)]))
+    cam = build().camera
+    vp = d3dx.multiply(cam.view(), cam.projection(W / H))
+
+    def px(p):
+        x, y, _ = d3dx.transform_coord(np.asarray(p, np.float32), vp)
+        return int((1 - y) / 2 * H), int((x + 1) / 2 * W)
+
+    crate, ball = px((-1.2, 0.5, 0.5)), px((1.0, 0.6, -0.2))
+    assert np.array_equal(clipped[ball], plain[ball])
+    assert not np.array_equal(clipped[crate], plain[crate])
+    assert np.array_equal(clipped[crate], plain[0, 0])  # nothing left there: the clear colour
+    # the planes are uniforms: moving one keeps the pipeline
+    tgt_state = RenderState(CLIPPLANEENABLE=1, CLIPPLANES=[(1, 0, 0, 0.5)])
+    from engine.renderstate import pipeline_key
+    assert pipeline_key(tgt_state, "rgba8unorm-srgb", "depth24plus-stencil8") == pipeline_key(
+        tgt_state.set(CLIPPLANES=[(0, 1, 0, 3)]), "rgba8unorm-srgb", "depth24plus-stencil8")

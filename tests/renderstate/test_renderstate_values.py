@@ -33,6 +33,7 @@ D3D9_DEFAULTS = {
     "FOGSTART": 0.0, "FOGEND": 1.0, "FOGDENSITY": 1.0, "RANGEFOGENABLE": False,
     "SRGBWRITEENABLE": False, "MULTISAMPLEANTIALIAS": True, "DEPTHBIAS": 0.0,
     "SLOPESCALEDEPTHBIAS": 0.0, "CLIPPLANEENABLE": 0,
+    "CLIPPLANES": ((0.0, 0.0, 0.0, 0.0),) * 6,  # SetClipPlane: zero planes, like D3D9 at start
 }
 
 
@@ -91,6 +92,9 @@ def test_unknown_state_is_named_with_a_suggestion():
     ("STENCILREF", 1 << 32, ["STENCILREF=0x100000000"]),
     ("COLORWRITEENABLE", 0x10, ["COLORWRITEENABLE=16"]),
     ("CLIPPLANEENABLE", 0x40, ["CLIPPLANEENABLE=64", "0x3F"]),
+    ("CLIPPLANES", [(1, 0, 0)], ["CLIPPLANES=", "4 finite numbers"]),
+    ("CLIPPLANES", [(0, 0, 0, 0)] * 7, ["CLIPPLANES=", "up to 6 planes"]),
+    ("CLIPPLANES", 5, ["CLIPPLANES=5", "up to 6 planes"]),
     ("FOGDENSITY", 1.5, ["FOGDENSITY=1.5", "[0.0, 1.0]"]),
     ("FOGSTART", float("nan"), ["FOGSTART=nan"]),
     ("DEPTHBIAS", "0.1", ["DEPTHBIAS='0.1'"]),
