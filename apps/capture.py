@@ -31,6 +31,32 @@ def frame_paths(out: Path, frames: int) -> list[Path]:
     return [out.with_name(f"{out.stem}_{i:04d}{out.suffix or '.png'}") for i in range(frames)]
 
 
+def parse_states(items: list[str]):
+    """--state NAME=VALUE items -> RenderState (RenderStateError, an InputError, when bad)."""
+    from engine.renderstate import RenderState
+
+    states = {}
+    for item in items:
+        name, sep, text = item.partition("=")
+        if not sep:
+            raise InputError(f"--state {item!r}: expected NAME=VALUE")
+        name, text = name.strip().upper(), text.strip()
+        if name.removeprefix("D3DRS_") == "CLIPPLANES":
+            try:
+                states[name] = [tuple(float(c) for c in plane.split(",")) for plane in text.split(";")]
+            except ValueError:
+                raise InputError(f"--state {item!r}: planes are a,b,c,d;a,b,c,d") from None
+            continue
+        try:
+            states[name] = int(text, 0)
+        except ValueError:
+            try:
+                states[name] = float(text)
+            except ValueError:
+                states[name] = text  # TRUE/FALSE and enum names: RenderState checks them
+    return RenderState().set(**states)
+
+
 def add_parser(sub) -> None:
     p = sub.add_parser("capture", help="render a scene headless to PNG",
                        description="Render a built-in scene (or .x file) offscreen and write PNG(s).")
@@ -43,6 +69,9 @@ def add_parser(sub) -> None:
     p.add_argument("--set", dest="set_name", help="animation set of a .x file (default: its first)")
     p.add_argument("--skinning", default="vertex-shader", choices=["software", "vertex-shader", "compute"],
                    help="how .x characters are skinned (default vertex-shader)")
+    p.add_argument("--state", action="append", default=[], metavar="NAME=VALUE",
+                   help="a D3D9 render state for the frame, e.g. FOGENABLE=TRUE FOGTABLEMODE=LINEAR "
+                        "FOGCOLOR=0xFF808080 CLIPPLANEENABLE=1 CLIPPLANES=1,0,0,0 (repeatable)")
     p.add_argument("--timings", action="store_true",
                    help="print per-pass CPU and GPU times of the last frame (a first frame includes "
                         "pipeline creation)")
@@ -61,6 +90,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"--fps {args.fps}: must be positive")
     if args.time != args.time or args.time < 0:
         raise InputError(f"--time {args.time}: must be a non-negative number of seconds")
+    state = parse_states(args.state) if args.state else None
     load_scene(args.scene, args.set_name, args.skinning)  # bad scenes and files fail before any GPU work
     paths = frame_paths(Path(args.out), args.frames)
     check_writable(paths[0])
@@ -71,6 +101,8 @@ def run(args: argparse.Namespace) -> int:
 
     cap = Capturer(get_context(), CaptureSpec(args.scene, width, height, set_name=args.set_name,
                                               skinning=args.skinning))
+    if state is not None:
+        cap.renderer.set_state(state)
     for i, path in enumerate(paths):
         write_png(path, cap.frame(args.time + i / args.fps))
     print(paths[0] if len(paths) == 1 else f"{paths[0]} .. {paths[-1]} ({len(paths)} frames)")

@@ -99,3 +99,17 @@ def test_new_png_gets_ordinary_permissions(tmp_path):
     out.chmod(0o640)
     write_png(out, np.ones((2, 2, 4), np.uint8))
     assert out.stat().st_mode & 0o777 == 0o640  # a replaced file keeps its permissions
+
+
+def test_state_arguments(tmp_path, capsys):
+    from xframe_apps.capture import parse_states
+
+    s = parse_states(["FOGENABLE=TRUE", "fogtablemode=LINEAR", "FOGSTART=4", "FOGCOLOR=0xFF808080",
+                      "CLIPPLANEENABLE=3", "CLIPPLANES=1,0,0,0;0,1,0,-2"])
+    assert s.FOGENABLE and s.FOGSTART == 4.0 and s.FOGCOLOR == 0xFF808080 and s.CLIPPLANEENABLE == 3
+    assert s.CLIPPLANES[1] == (0.0, 1.0, 0.0, -2.0)
+    out = str(tmp_path / "x.png")
+    for bad in ("FOGENABLE=maybe", "NOSUCHSTATE=1", "FOGSTART", "CLIPPLANES=1,2"):
+        assert main(["capture", "--out", out, "--state", bad]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 4 and "did you mean" not in err[0] and "NOSUCHSTATE" in err[1]
