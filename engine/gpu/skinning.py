@@ -25,7 +25,14 @@ import wgpu
 from engine import renderstate
 from engine.drawlist import MeshData
 from engine.gpu import layouts
-from engine.passes.forward import DEPTH_FORMAT, RENDER_ENTRIES, ForwardPass, SceneGpu, ViewUniforms
+from engine.passes.forward import (
+    DEPTH_FORMAT,
+    RENDER_ENTRIES,
+    ForwardPass,
+    SceneGpu,
+    ViewUniforms,
+    forward_defines,
+)
 from engine.renderstate import RenderState
 
 COMPUTE_SHADER = "passes/skin_compute.wgsl"
@@ -213,14 +220,6 @@ def skin_compute_pipeline(ctx):
                                               compute={"module": module, "entry_point": "cs_main"})
 
     return ctx.pipelines.render_pipeline(key, make)
-
-
-def forward_defines(state: RenderState) -> dict[str, object]:
-    """forward.wgsl's variant defines for `state`, as ForwardPass.pipeline derives them."""
-    defines = renderstate.shader_defines(state)
-    if defines.get("FOG_MODE", "none") != "none":
-        defines["FOG"] = 1
-    return defines
 
 
 @dataclass(frozen=True)

@@ -19,6 +19,14 @@ from engine.renderstate import RenderState
 DEPTH_FORMAT = wgpu.TextureFormat.depth24plus_stencil8
 
 
+def forward_defines(state: RenderState) -> dict[str, object]:
+    """forward.wgsl's variant defines for `state` (FOG is set only when a fog mode is on)."""
+    defines = renderstate.shader_defines(state)
+    if defines.get("FOG_MODE", "none") != "none":
+        defines["FOG"] = 1
+    return defines
+
+
 def material_record(mat: Material) -> np.ndarray:
     data = np.zeros((), layouts.MATERIAL)
     data["diffuse"] = mat.diffuse
@@ -218,9 +226,7 @@ class ForwardPass:
 
         def make(device):
             parts = renderstate.pipeline_descriptor_parts(*args, features=self.features)
-            defines = renderstate.shader_defines(self.state)
-            if defines.get("FOG_MODE", "none") != "none":
-                defines["FOG"] = 1
+            defines = forward_defines(self.state)
             module = ctx.shaders.get("passes/forward.wgsl", defines)
             render_layout = ctx.pipelines.bind_group_layout("render-params", RENDER_ENTRIES)
             return device.create_render_pipeline(
