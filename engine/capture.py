@@ -1,7 +1,6 @@
 """Headless rendering: a scene at given times into arrays (the capture path tests use too)."""
 from __future__ import annotations
 
-from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -58,10 +57,6 @@ class Capturer:
         tg = self.target
         self.renderer.render(tg.output, tg.width, tg.height)
         return tg.read()
-
-    def frames(self, times: Iterable[float]):
-        for t in times:
-            yield self.frame(t)
 
 
 def render_scene(name: str, width: int, height: int, t: float = 0.0, ctx=None, **spec) -> np.ndarray:

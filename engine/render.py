@@ -35,8 +35,17 @@ class SceneRenderer:
         from engine.gpu.skinning import SkinMethod, SkinnedDraw, SkinnedForwardPass, SkinnedMeshGpu
 
         scene = self.scene
-        self.skinned_meshes = [SkinnedMeshGpu(self.ctx, scene.meshes[b.mesh], b.indices, b.weights, len(b.palette))
-                               for b in scene.skins]
+        # characters of one mesh and skin share its vertex, influence and index buffers
+        first: dict[int, tuple] = {}
+        self.skinned_meshes = []
+        for b in scene.skins:
+            base = first.get(b.mesh)
+            if base is not None and base[1] is b.indices and base[2] is b.weights:
+                self.skinned_meshes.append(base[0].instance())
+                continue
+            mesh = SkinnedMeshGpu(self.ctx, scene.meshes[b.mesh], b.indices, b.weights, len(b.palette))
+            first.setdefault(b.mesh, (mesh, b.indices, b.weights))
+            self.skinned_meshes.append(mesh)
         draws = [SkinnedDraw(m, scene.instances[b.instance].material, b.instance)
                  for m, b in zip(self.skinned_meshes, scene.skins)]
         return SkinnedForwardPass(self.scene_gpu, draws, self.color_format, depth_format,

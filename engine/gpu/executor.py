@@ -86,11 +86,6 @@ class GraphRunner:
         self.pool = TransientPool(self.allocator)  # the old textures died with the device
         self._plan = None
 
-    def set_graph(self, graph: RenderGraph) -> None:
-        """A structurally different frame (a technique toggled): recompile on the next frame."""
-        self.graph = graph
-        self._plan = None
-
     def plan_for(self, size: tuple[int, int]):
         if self._plan is None or self._plan.output_size != tuple(size):
             self._plan = self.graph.compile(tuple(size), self.pool)

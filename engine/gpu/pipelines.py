@@ -13,7 +13,6 @@ class PipelineCache:
         self._pipelines: dict[Hashable, object] = {}
         self._layouts: dict[Hashable, object] = {}
         self.pipelines_created = 0
-        self.layouts_created = 0
         ctx.on_rebuild(self)
 
     def rebuild(self, ctx) -> None:
@@ -25,7 +24,6 @@ class PipelineCache:
         if layout is None:
             layout = self.ctx.device.create_bind_group_layout(label=label or str(key), entries=entries)
             self._layouts[key] = layout
-            self.layouts_created += 1
         return layout
 
     def render_pipeline(self, key: Hashable, make: Callable[[object], object]):

@@ -43,7 +43,6 @@ class PassTimer:
         self.cpu_ms: dict[str, float] = {}  # latest frame's encoding time per pass
         self.totals: deque[float] = deque(maxlen=1024)  # GPU ms per completed frame (bench medians)
         self.dropped = 0
-        self.frames_timed = 0
         self._build(ctx.device)
         ctx.on_rebuild(self)
 
@@ -129,7 +128,6 @@ class PassTimer:
                            for n, b, e in zip(slot.names, begin, end)}
             if all(v is not None for v in self.gpu_ms.values()):
                 self.totals.append(sum(self.gpu_ms.values()))
-            self.frames_timed += 1
 
     def wait_all(self, timeout_s: float = 5.0) -> None:
         """Tests and benchmarks: wait (bounded) until every in-flight slot has been collected."""

@@ -70,7 +70,10 @@ class SceneGpu:
         device, scene = ctx.device, self.scene
         self.frame_layout = ctx.pipelines.bind_group_layout("frame", FRAME_ENTRIES)
         self.material_layout = ctx.pipelines.bind_group_layout("material", MATERIAL_ENTRIES)
-        self.meshes = [GpuMesh(device, m) for m in scene.meshes]
+        # meshes drawn only skinned live in engine.gpu.skinning's buffers, not here
+        skinned = {b.instance for b in scene.skins}
+        rigid = {inst.mesh for i, inst in enumerate(scene.instances) if i not in skinned}
+        self.meshes = [GpuMesh(device, m) if i in rigid else None for i, m in enumerate(scene.meshes)]
         self.object_buffer = device.create_buffer(
             label="objects", size=max(1, len(scene.instances)) * layouts.OBJECT.itemsize,
             usage=wgpu.BufferUsage.STORAGE | wgpu.BufferUsage.COPY_DST)

@@ -49,10 +49,6 @@ class OffscreenTarget:
             label="readback", size=self._row * self.height,
             usage=wgpu.BufferUsage.COPY_DST | wgpu.BufferUsage.MAP_READ)
 
-    @property
-    def aspect(self) -> float:
-        return self.width / self.height
-
     def sync(self) -> None:
         """Wait until the GPU has finished everything submitted (reads back one texel)."""
         enc = self.ctx.device.create_command_encoder(label="sync")
