@@ -32,20 +32,23 @@ class SceneRenderer:
         self.runner = GraphRunner(ctx, self.graph)
 
     def _skinned_pass(self, depth_format: str):
-        from engine.gpu.skinning import SkinMethod, SkinnedDraw, SkinnedForwardPass, SkinnedMeshGpu
+        from engine.gpu.skinning import SkinMethod, SkinnedCrowdGpu, SkinnedDraw, SkinnedForwardPass
 
         scene = self.scene
-        # characters of one mesh and skin share its vertex, influence and index buffers
-        first: dict[int, tuple] = {}
-        self.skinned_meshes = []
-        for b in scene.skins:
-            base = first.get(b.mesh)
-            if base is not None and base[1] is b.indices and base[2] is b.weights:
-                self.skinned_meshes.append(base[0].instance())
-                continue
-            mesh = SkinnedMeshGpu(self.ctx, scene.meshes[b.mesh], b.indices, b.weights, len(b.palette))
-            first.setdefault(b.mesh, (mesh, b.indices, b.weights))
-            self.skinned_meshes.append(mesh)
+        # characters of one mesh and skin form one crowd: shared vertex, influence and index
+        # buffers, one palette write and one dispatch a frame
+        groups: dict[tuple, list[int]] = {}
+        for k, b in enumerate(scene.skins):
+            groups.setdefault((b.mesh, id(b.indices), id(b.weights)), []).append(k)
+        self.skinned_meshes = [None] * len(scene.skins)
+        self.crowds = []
+        for members in groups.values():
+            b = scene.skins[members[0]]
+            crowd = SkinnedCrowdGpu(self.ctx, scene.meshes[b.mesh], b.indices, b.weights, len(b.palette),
+                                    count=len(members))
+            self.crowds.append((crowd, members))
+            for k, ch in zip(members, crowd.characters):
+                self.skinned_meshes[k] = ch
         draws = [SkinnedDraw(m, scene.instances[b.instance].material, b.instance)
                  for m, b in zip(self.skinned_meshes, scene.skins)]
         return SkinnedForwardPass(self.scene_gpu, draws, self.color_format, depth_format,
@@ -58,7 +61,7 @@ class SceneRenderer:
         computes = self.skinned_pass is not None and self.skinned_pass.method.value == "compute"
         if computes:
             # the skinned vertex buffers live outside the graph; declaring them orders the passes
-            g.import_buffer("skinned-vertices", BufferDesc(sum(m.output_buffer.size for m in self.skinned_meshes),
+            g.import_buffer("skinned-vertices", BufferDesc(sum(c.output_buffer.size for c, _ in self.crowds),
                                                            usage=frozenset({"STORAGE", "VERTEX"})))
             with g.add_pass("skin", kind="compute") as p:
                 p.write_storage("skinned-vertices")
@@ -106,11 +109,14 @@ class SceneRenderer:
         return self.runner.timer
 
     def _upload_skins(self) -> None:
-        for mesh, b in zip(self.skinned_meshes, self.scene.skins):
-            if self.skinned_pass.method.value == "software":
-                mesh.upload_software(*b.software)
+        skins = self.scene.skins
+        software = self.skinned_pass.method.value == "software"
+        for crowd, members in self.crowds:
+            if software:
+                for slot, k in enumerate(members):
+                    crowd.upload_software(slot, *skins[k].software)
             else:
-                mesh.upload_palette(b.palette)
+                crowd.upload_palettes([skins[k].palette for k in members])
 
     def render(self, output: GpuTexture, width: int, height: int) -> bool:
         """Draw one frame into `output`; False (and nothing drawn) for a 0x0 output."""

@@ -60,10 +60,18 @@ WGSL_STRUCTS["RenderParams"] = RENDER_PARAMS
 # GPU skinning (engine.gpu.skinning; shaders/common/skinning.wgsl mirrors these). Group 3, not 2:
 # group 2 is the render-state uniforms, which a skinned forward variant may need as well.
 GROUP_SKIN = 3
-BINDING_PALETTE = 0  # array<mat4x4f>, D3DX bone matrices uploaded unchanged
-# compute pre-skinning only (same group): source vertices, influences, skinned output
-BINDING_SKIN_SOURCE, BINDING_SKIN_INFLUENCES, BINDING_SKIN_OUTPUT = 1, 2, 3
+BINDING_PALETTE = 0  # array<vec4f>: PALETTE_ROWS rows a bone, a crowd's characters one after another
+PALETTE_ROWS = 3  # the D3DX bone matrix's first three columns, each a vec4 (its 4x3 affine part)
+# compute pre-skinning only (same group): source vertices, influences, skinned output, parameters
+BINDING_SKIN_SOURCE, BINDING_SKIN_INFLUENCES, BINDING_SKIN_OUTPUT, BINDING_SKIN_PARAMS = 1, 2, 3, 4
 SKIN_WORKGROUP_SIZE = 64
+SKIN_PARAMS = np.dtype([
+    ("vertex_count", np.uint32),
+    ("palette_stride", np.uint32),  # vec4 rows from one character's palette to the next
+    ("pad0", np.uint32),
+    ("pad1", np.uint32),
+])
+WGSL_STRUCTS["SkinParams"] = SKIN_PARAMS
 
 # the second vertex buffer of a skinned mesh: 4 bone indices and 4 weights per vertex
 SKIN_INFLUENCE = np.dtype([

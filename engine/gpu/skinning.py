@@ -8,8 +8,9 @@ COMPUTE        a compute pass pre-skins into an output vertex buffer in the ordi
                draws: a character seen several times is skinned once per frame.
 SOFTWARE       the NumPy reference's result written into that same output buffer.
 
-Every GPU object is made at load time; a frame writes the palette (one queue.write_buffer into
-an existing buffer), dispatches and draws. Both GPU methods call skin_vertex() from
+Characters of one mesh form a SkinnedCrowdGpu: one palette buffer, one output buffer, one
+dispatch for all of them. Every GPU object is made at load time; a frame writes the palettes
+(one queue.write_buffer per crowd into an existing buffer), dispatches and draws. Both GPU methods call skin_vertex() from
 shaders/common/skinning.wgsl, so they draw the same pixels; read_back_vertex_shader() and
 read_back_compute() return what each method computed, for checks against the CPU reference.
 """
@@ -57,6 +58,7 @@ COMPUTE_ENTRIES = [
     {"binding": layouts.BINDING_SKIN_INFLUENCES, "visibility": wgpu.ShaderStage.COMPUTE, "buffer": _STORAGE_RO},
     {"binding": layouts.BINDING_SKIN_OUTPUT, "visibility": wgpu.ShaderStage.COMPUTE,
      "buffer": {"type": "storage"}},
+    {"binding": layouts.BINDING_SKIN_PARAMS, "visibility": wgpu.ShaderStage.COMPUTE, "buffer": {"type": "uniform"}},
 ]
 
 
@@ -114,35 +116,42 @@ class _SkinGeometry:
         self.index_count = int(mesh.indices.size)
 
 
-class SkinnedMeshGpu:
-    """One skinned character: shared mesh buffers plus its own palette and skinned output.
+def _round_up(n: int, m: int) -> int:
+    return (n + m - 1) // m * m
 
-    bone_indices (V, 4) uint32 and weights (V, 4) float32 as engine.skin.Skin holds them; the
-    palette is (bone_count, 4, 4) float32 D3DX matrices (bone = offset x combined).
-    `instance()` makes another character of the same mesh without copying its vertex data.
+
+class SkinnedCrowdGpu:
+    """`count` characters of one skinned mesh: one palette buffer and one output buffer for all.
+
+    Character k's palette is rows [k * palette_stride, ...) of the palette buffer, three vec4
+    rows a bone (layouts.PALETTE_ROWS); its skinned vertices are slot k of the output buffer. A
+    frame is one palette write and one dispatch for the whole crowd (workgroups.y = characters),
+    not one of each per character: on lavapipe a dispatch costs about as much as skinning a
+    character. `characters[k]` is the per-character handle (SkinnedMeshGpu).
     """
 
-    def __init__(self, ctx, mesh: MeshData, bone_indices, weights, bone_count: int, *,
-                 _geometry: _SkinGeometry | None = None):
+    def __init__(self, ctx, mesh: MeshData, bone_indices, weights, bone_count: int, count: int = 1, *,
+                 geometry: _SkinGeometry | None = None):
+        if count < 1:
+            raise ValueError(f"skinned mesh {mesh.name!r}: a crowd needs at least 1 character, got {count}")
         self.ctx = ctx
-        self.geometry = _geometry or _SkinGeometry(ctx, mesh, bone_indices, weights, bone_count)
+        self.geometry = geometry or _SkinGeometry(ctx, mesh, bone_indices, weights, bone_count)
         g = self.geometry
-        self.vertex_count, self.index_count, self.bone_count = g.vertex_count, g.index_count, g.bone_count
+        self.count = int(count)
         self.workgroups = (g.vertex_count + layouts.SKIN_WORKGROUP_SIZE - 1) // layouts.SKIN_WORKGROUP_SIZE
-        # the last palette, kept so a device rebuild restores the pose; starts in bind pose
-        self._palette = np.tile(np.eye(4, dtype=np.float32), (g.bone_count, 1, 1))
+        rows = layouts.PALETTE_ROWS * g.bone_count
+        # a character's palette starts where a storage binding may start (the VS method binds it)
+        align = max(16, int(ctx.device.limits["min-storage-buffer-offset-alignment"]))
+        self.palette_stride = _round_up(rows * 16, align) // 16  # in vec4 rows
+        # CPU copy of every palette (kept so a device rebuild restores the poses); bind pose first
+        self._palettes = np.zeros((self.count, self.palette_stride, 4), np.float32)
+        self._rows = self._palettes[:, :rows].reshape(self.count, g.bone_count, layouts.PALETTE_ROWS, 4)
+        self._rows[...] = np.eye(4, dtype=np.float32)[:layouts.PALETTE_ROWS]
+        self.slot_bytes = max(1, g.vertex_count) * layouts.VERTEX_STRIDE
         self._software = None  # (V, 8) staging for SOFTWARE uploads, made on first use
+        self.characters = [SkinnedMeshGpu._of(self, k) for k in range(self.count)]
         self._build(ctx)
         ctx.on_rebuild(self)
-
-    @classmethod
-    def from_skin(cls, ctx, mesh: MeshData, skin) -> SkinnedMeshGpu:
-        """From an engine.skin.Skin (indices, weights, bone_names)."""
-        return cls(ctx, mesh, skin.indices, skin.weights, len(skin.bone_names))
-
-    def instance(self) -> SkinnedMeshGpu:
-        """Another character of this mesh: own palette and output, shared vertex data."""
-        return SkinnedMeshGpu(self.ctx, self.geometry.mesh, None, None, self.bone_count, _geometry=self.geometry)
 
     def rebuild(self, ctx) -> None:
         self._build(ctx)
@@ -151,44 +160,65 @@ class SkinnedMeshGpu:
         device, g = ctx.device, self.geometry
         name = g.mesh.name
         self.palette_buffer = device.create_buffer(
-            label=f"{name}-palette", size=self._palette.nbytes,
+            label=f"{name}-palettes", size=self._palettes.nbytes,
             usage=wgpu.BufferUsage.STORAGE | wgpu.BufferUsage.COPY_DST)
-        ctx.queue.write_buffer(self.palette_buffer, 0, self._palette)
+        ctx.queue.write_buffer(self.palette_buffer, 0, self._palettes)
         # COPY_DST for SOFTWARE uploads, COPY_SRC for read-back checks
         self.output_buffer = device.create_buffer(
-            label=f"{name}-skinned-vb", size=g.vertex_buffer.size,
+            label=f"{name}-skinned-vb", size=self.count * self.slot_bytes,
             usage=(wgpu.BufferUsage.STORAGE | wgpu.BufferUsage.VERTEX
                    | wgpu.BufferUsage.COPY_SRC | wgpu.BufferUsage.COPY_DST))
-        self.palette_group = device.create_bind_group(
-            label=f"{name}-palette", layout=_layout(ctx, "skin-palette", PALETTE_ENTRIES),
-            entries=[{"binding": layouts.BINDING_PALETTE, "resource": {"buffer": self.palette_buffer}}])
+        params = np.zeros((), layouts.SKIN_PARAMS)
+        params["vertex_count"], params["palette_stride"] = g.vertex_count, self.palette_stride
+        self.params_buffer = device.create_buffer_with_data(
+            label=f"{name}-skin-params", data=params.tobytes(), usage=wgpu.BufferUsage.UNIFORM)
+        palette_bytes = layouts.PALETTE_ROWS * g.bone_count * 16
+        self.palette_groups = [device.create_bind_group(
+            label=f"{name}-palette-{k}", layout=_layout(ctx, "skin-palette", PALETTE_ENTRIES),
+            entries=[{"binding": layouts.BINDING_PALETTE, "resource": {
+                "buffer": self.palette_buffer, "offset": k * self.palette_stride * 16, "size": palette_bytes}}])
+            for k in range(self.count)]
         self.compute_group = device.create_bind_group(
             label=f"{name}-skin-compute", layout=_layout(ctx, "skin-compute", COMPUTE_ENTRIES), entries=[
                 {"binding": layouts.BINDING_PALETTE, "resource": {"buffer": self.palette_buffer}},
                 {"binding": layouts.BINDING_SKIN_SOURCE, "resource": {"buffer": g.vertex_buffer}},
                 {"binding": layouts.BINDING_SKIN_INFLUENCES, "resource": {"buffer": g.influence_buffer}},
                 {"binding": layouts.BINDING_SKIN_OUTPUT, "resource": {"buffer": self.output_buffer}},
+                {"binding": layouts.BINDING_SKIN_PARAMS, "resource": {"buffer": self.params_buffer}},
             ])
 
     # --- per frame ----------------------------------------------------------------------------
-    def upload_palette(self, palette) -> None:
-        """This frame's (bone_count, 4, 4) palette: one write into the existing buffer."""
+    def _set_palette(self, k: int, palette) -> None:
         pal = np.asarray(palette)
-        if pal.shape != self._palette.shape:
-            raise ValueError(f"palette shape {pal.shape}, expected {self._palette.shape}")
-        np.copyto(self._palette, pal)
-        self.ctx.queue.write_buffer(self.palette_buffer, 0, self._palette)
+        shape = (self.geometry.bone_count, 4, 4)
+        if pal.shape != shape:
+            raise ValueError(f"palette shape {pal.shape}, expected {shape}")
+        # rows of the column-vector form = the row-vector matrix's first three columns
+        np.copyto(self._rows[k], pal.transpose(0, 2, 1)[:, :layouts.PALETTE_ROWS])
 
-    def upload_software(self, positions, normals) -> None:
-        """SOFTWARE: CPU-skinned (V, 3) positions and normals into the output vertex buffer."""
+    def upload_palettes(self, palettes) -> None:
+        """This frame's palettes, one (bone_count, 4, 4) per character: one buffer write in all."""
+        if len(palettes) != self.count:
+            raise ValueError(f"{len(palettes)} palettes for a crowd of {self.count}")
+        for k, pal in enumerate(palettes):
+            self._set_palette(k, pal)
+        self.ctx.queue.write_buffer(self.palette_buffer, 0, self._palettes)
+
+    def upload_palette(self, k: int, palette) -> None:
+        """Character k's palette alone (a write of its rows)."""
+        self._set_palette(k, palette)
+        self.ctx.queue.write_buffer(self.palette_buffer, k * self._palettes[0].nbytes, self._palettes[k])
+
+    def upload_software(self, k: int, positions, normals) -> None:
+        """SOFTWARE: character k's CPU-skinned (V, 3) positions and normals into its output slot."""
         if self._software is None:
             self._software = self.geometry.mesh.interleaved().copy()  # keeps the uvs
         self._software[:, 0:3] = positions
         self._software[:, 3:6] = normals
-        self.ctx.queue.write_buffer(self.output_buffer, 0, self._software)
+        self.ctx.queue.write_buffer(self.output_buffer, k * self.slot_bytes, self._software)
 
     def dispatch(self, cpass) -> None:
-        """COMPUTE: skin into output_buffer, inside a compute pass (e.g. a render-graph one)."""
+        """COMPUTE: skin every character into output_buffer, inside a compute pass."""
         cpass.set_pipeline(skin_compute_pipeline(self.ctx))
         self.dispatch_bound(cpass)
 
@@ -196,15 +226,83 @@ class SkinnedMeshGpu:
         """dispatch() without setting the pipeline: after skin_compute_pipeline() is set."""
         if self.workgroups:
             cpass.set_bind_group(layouts.GROUP_SKIN, self.compute_group)
-            cpass.dispatch_workgroups(self.workgroups)
+            cpass.dispatch_workgroups(self.workgroups, self.count)
 
 
-def dispatch_all(cpass, meshes: Sequence[SkinnedMeshGpu]) -> None:
-    """COMPUTE for many characters in one compute pass: the pipeline is set once."""
-    if meshes:
-        cpass.set_pipeline(skin_compute_pipeline(meshes[0].ctx))
-        for m in meshes:
-            m.dispatch_bound(cpass)
+class SkinnedMeshGpu:
+    """One skinned character: a slot of a SkinnedCrowdGpu (its own palette rows and output).
+
+    `SkinnedMeshGpu(ctx, mesh, bone_indices, weights, bone_count)` makes a crowd of one.
+    bone_indices (V, 4) uint32 and weights (V, 4) float32 as engine.skin.Skin holds them; the
+    palette is (bone_count, 4, 4) float32 D3DX matrices (bone = offset x combined).
+    `instance()` makes another character of the same mesh without copying its vertex data.
+    """
+
+    def __init__(self, ctx, mesh: MeshData, bone_indices, weights, bone_count: int, *,
+                 _geometry: _SkinGeometry | None = None):
+        crowd = SkinnedCrowdGpu(ctx, mesh, bone_indices, weights, bone_count, geometry=_geometry)
+        self._bind(crowd, 0)
+        crowd.characters[0] = self
+
+    @classmethod
+    def _of(cls, crowd: SkinnedCrowdGpu, slot: int) -> SkinnedMeshGpu:
+        self = cls.__new__(cls)
+        self._bind(crowd, slot)
+        return self
+
+    def _bind(self, crowd: SkinnedCrowdGpu, slot: int) -> None:
+        self.crowd, self.slot, self.ctx, self.geometry = crowd, slot, crowd.ctx, crowd.geometry
+        g = self.geometry
+        self.vertex_count, self.index_count, self.bone_count = g.vertex_count, g.index_count, g.bone_count
+        self.output_offset = slot * crowd.slot_bytes
+
+    @classmethod
+    def from_skin(cls, ctx, mesh: MeshData, skin) -> SkinnedMeshGpu:
+        """From an engine.skin.Skin (indices, weights, bone_names)."""
+        return cls(ctx, mesh, skin.indices, skin.weights, len(skin.bone_names))
+
+    def instance(self) -> SkinnedMeshGpu:
+        """Another character of this mesh (a crowd of its own): shared vertex data, own pose."""
+        return SkinnedMeshGpu(self.ctx, self.geometry.mesh, None, None, self.bone_count, _geometry=self.geometry)
+
+    # the crowd's buffers (rebuilt with it after a device loss)
+    @property
+    def palette_buffer(self):
+        return self.crowd.palette_buffer
+
+    @property
+    def palette_group(self):
+        """The palette binding of this character's rows (the VERTEX_SHADER method)."""
+        return self.crowd.palette_groups[self.slot]
+
+    @property
+    def output_buffer(self):
+        """The crowd's skinned vertices; this character's are output_offset.. + output_size."""
+        return self.crowd.output_buffer
+
+    @property
+    def output_size(self) -> int:
+        return self.crowd.slot_bytes
+
+    def upload_palette(self, palette) -> None:
+        """This frame's (bone_count, 4, 4) palette: one write into the existing buffer."""
+        self.crowd.upload_palette(self.slot, palette)
+
+    def upload_software(self, positions, normals) -> None:
+        """SOFTWARE: CPU-skinned (V, 3) positions and normals into the output vertex buffer."""
+        self.crowd.upload_software(self.slot, positions, normals)
+
+    def dispatch(self, cpass) -> None:
+        """COMPUTE: skin this character's crowd (one dispatch for all of it) inside a compute pass."""
+        self.crowd.dispatch(cpass)
+
+
+def dispatch_all(cpass, crowds: Sequence[SkinnedCrowdGpu]) -> None:
+    """COMPUTE for many crowds in one compute pass: the pipeline is set once, one dispatch each."""
+    if crowds:
+        cpass.set_pipeline(skin_compute_pipeline(crowds[0].ctx))
+        for c in crowds:
+            c.dispatch_bound(cpass)
 
 
 def skin_compute_pipeline(ctx):
@@ -247,6 +345,7 @@ class SkinnedForwardPass(ForwardPass):
                  method: SkinMethod = SkinMethod.VERTEX_SHADER):
         self.method = SkinMethod(method)
         self.draws = sorted(draws, key=lambda d: d.material)
+        self.crowds = list({id(d.mesh.crowd): d.mesh.crowd for d in self.draws}.values())
         super().__init__(scene_gpu, color_format, depth_format, sample_count, state=state)
 
     def pipeline(self):
@@ -277,7 +376,7 @@ class SkinnedForwardPass(ForwardPass):
     def dispatch(self, cpass) -> None:
         """COMPUTE: skin every character once for this frame (nothing for the other methods)."""
         if self.method is SkinMethod.COMPUTE:
-            dispatch_all(cpass, [d.mesh for d in self.draws])
+            dispatch_all(cpass, self.crowds)
 
     def encode(self, rpass, view: ViewUniforms) -> None:
         """The draw loop (into a render pass or a bundle encoder), one draw per character."""
@@ -296,18 +395,18 @@ class SkinnedForwardPass(ForwardPass):
                 rpass.set_vertex_buffer(0, g.vertex_buffer)
                 rpass.set_vertex_buffer(1, g.influence_buffer)
             else:
-                rpass.set_vertex_buffer(0, d.mesh.output_buffer)
+                rpass.set_vertex_buffer(0, d.mesh.output_buffer, d.mesh.output_offset, d.mesh.output_size)
             rpass.set_index_buffer(g.index_buffer, wgpu.IndexFormat.uint32)
             if g.index_count:
                 rpass.draw_indexed(g.index_count, 1, 0, 0, d.object)
 
 
 # --- read-back checks (tests, docs): not for the frame loop; each call makes its own objects -----
-def _map_read(ctx, src, size: int) -> np.ndarray:
+def _map_read(ctx, src, size: int, offset: int = 0) -> np.ndarray:
     device = ctx.device
     staging = device.create_buffer(size=size, usage=wgpu.BufferUsage.COPY_DST | wgpu.BufferUsage.MAP_READ)
     enc = device.create_command_encoder(label="skin-readback")
-    enc.copy_buffer_to_buffer(src, 0, staging, 0, size)
+    enc.copy_buffer_to_buffer(src, offset, staging, 0, size)
     ctx.queue.submit([enc.finish()])
     staging.map_sync(wgpu.MapMode.READ)
     try:
@@ -321,7 +420,8 @@ def read_back_output(mesh: SkinnedMeshGpu) -> np.ndarray:
     """(V, 8) float32: the output vertex buffer as it is now (position, normal, uv)."""
     if not mesh.vertex_count:
         return np.zeros((0, 8), np.float32)
-    return _map_read(mesh.ctx, mesh.output_buffer, mesh.vertex_count * layouts.VERTEX_STRIDE).reshape(-1, 8)
+    return _map_read(mesh.ctx, mesh.output_buffer, mesh.vertex_count * layouts.VERTEX_STRIDE,
+                     mesh.output_offset).reshape(-1, 8)
 
 
 def read_back_compute(mesh: SkinnedMeshGpu) -> tuple[np.ndarray, np.ndarray]:

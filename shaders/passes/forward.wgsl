@@ -29,7 +29,7 @@ fn vs_main(@location(0) pos: vec3f, @location(1) normal: vec3f, @location(2) uv:
   let o = objects[obj];
 #ifdef SKINNED
   // skin in mesh space (bone = offset x combined), then place the character by its world
-  let s = skin_vertex(pos, normal, bones, weights);
+  let s = skin_vertex(0u, pos, normal, bones, weights);
   let wp = o.world * vec4f(s.position, 1.0);
   let n = s.normal;
 #else

@@ -19,7 +19,7 @@ struct ReadbackTargets {
 fn vs_main(@location(0) pos: vec3f, @location(1) normal: vec3f, @location(2) uv: vec2f,
            @location(3) bones: vec4u, @location(4) weights: vec4f,
            @builtin(vertex_index) i: u32) -> ReadbackOut {
-  let s = skin_vertex(pos, normal, bones, weights);
+  let s = skin_vertex(0u, pos, normal, bones, weights);
   let size = vec2f(f32({{WIDTH}}), f32({{HEIGHT}}));
   let pixel = vec2f(f32(i % {{WIDTH}}u), f32(i / {{WIDTH}}u)) + 0.5;
   var out: ReadbackOut;

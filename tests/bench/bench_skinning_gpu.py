@@ -33,7 +33,7 @@ import wgpu
 from engine import d3dx
 from engine.drawlist import Camera, DrawList, Light, Material
 from engine.gpu.context import get_context
-from engine.gpu.skinning import SkinMethod, SkinnedDraw, SkinnedForwardPass, SkinnedMeshGpu
+from engine.gpu.skinning import SkinMethod, SkinnedCrowdGpu, SkinnedDraw, SkinnedForwardPass
 from engine.gpu.timing import PassTimer
 from engine.passes.forward import DEPTH_FORMAT, SceneGpu, ViewUniforms
 from engine.skin.software import skin_vertices
@@ -82,7 +82,7 @@ def numpy_ms(mesh, idx, w, pal, frames: int) -> float:
 
 
 class Crowd:
-    """n characters on a grid, one SceneGpu instance each (world matrix and material)."""
+    """n characters on a grid, one SceneGpu instance each (world matrix and material), one crowd."""
 
     def __init__(self, ctx, n: int, size: tuple[int, int], mesh, idx, w):
         self.ctx, self.n, self.size = ctx, n, size
@@ -97,8 +97,8 @@ class Crowd:
         self.scene_gpu.upload_objects()
         self.view = ViewUniforms(self.scene_gpu)
         self.view.update(cam, size[0] / size[1])
-        first = SkinnedMeshGpu(ctx, mesh, idx, w, BONES)
-        self.chars = [first] + [first.instance() for _ in range(n - 1)]
+        self.crowd = SkinnedCrowdGpu(ctx, mesh, idx, w, BONES, count=n)
+        self.chars = self.crowd.characters
         draws = [SkinnedDraw(c, 0, k) for k, c in enumerate(self.chars)]
         self.passes = {m: SkinnedForwardPass(self.scene_gpu, draws, "rgba8unorm-srgb", method=m) for m in (VS, CS)}
         self.targets = {s: self._target(s) for s in (size, SMALL)}
@@ -111,8 +111,7 @@ class Crowd:
         return OffscreenTarget(self.ctx, *size), depth.create_view()
 
     def upload(self, f: int, pal: np.ndarray) -> None:
-        for k, c in enumerate(self.chars):
-            c.upload_palette(pal[(f + k) % POSES])
+        self.crowd.upload_palettes([pal[(f + k) % POSES] for k in range(self.n)])
 
     def frame(self, method, f: int, pal: np.ndarray, size) -> float:
         """A renderer's frame (palettes, [compute pass], forward pass, submit); its CPU ms."""
@@ -154,7 +153,7 @@ class Crowd:
         if dispatch:
             self.passes[CS].dispatch(cpass)
         cpass.end()
-        enc.copy_buffer_to_buffer(self.chars[-1].output_buffer, 0, self.readback, 0, 16)
+        enc.copy_buffer_to_buffer(self.crowd.output_buffer, self.chars[-1].output_offset, self.readback, 0, 16)
         timer.end_frame(enc)
         self.ctx.queue.submit([enc.finish()])
         timer.after_submit()

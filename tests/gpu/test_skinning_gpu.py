@@ -12,6 +12,7 @@ from engine.drawlist import Camera, DrawList, Light, Material, MeshData
 from engine.gpu import layouts
 from engine.gpu.skinning import (
     SkinMethod,
+    SkinnedCrowdGpu,
     SkinnedDraw,
     SkinnedForwardPass,
     SkinnedMeshGpu,
@@ -239,6 +240,51 @@ def test_instances_share_vertex_data_but_not_the_pose(gpu):
     assert_matches_reference(read_back_vertex_shader(b), mesh, idx, w, bend(6, 4.0, -0.3))
 
 
+class _RecordingPass:
+    """Stands in for a GPUComputePassEncoder: records what a crowd encodes."""
+
+    def __init__(self):
+        self.calls = []
+
+    def __getattr__(self, name):
+        return lambda *args: self.calls.append((name, args))
+
+
+def test_crowd_skins_every_character_in_one_dispatch(gpu):
+    rng = np.random.default_rng(5)
+    mesh, idx, w = random_mesh(rng, 200, 40)  # 40 bones: the palette stride is not a power of two
+    crowd = SkinnedCrowdGpu(gpu, mesh, idx, w, 40, count=3)
+    pals = [random_palette(rng, 40) for _ in range(3)]
+    crowd.upload_palettes(pals)
+    rec = _RecordingPass()
+    crowd.dispatch_bound(rec)
+    assert [c for c in rec.calls if c[0] == "dispatch_workgroups"] == [("dispatch_workgroups", (crowd.workgroups, 3))]
+    # every slot holds its own character's pose, for both GPU methods
+    for ch, pal in zip(crowd.characters, pals):
+        for read in GPU_METHODS.values():
+            assert_matches_reference(read(ch), mesh, idx, w, pal)
+    assert crowd.characters[1].output_offset == crowd.slot_bytes
+    assert crowd.palette_stride * 16 % gpu.device.limits["min-storage-buffer-offset-alignment"] == 0
+    # one character's write leaves the others' rows alone
+    crowd.characters[2].upload_palette(pals[0])
+    assert_matches_reference(read_back_compute(crowd.characters[1]), mesh, idx, w, pals[1])
+    assert_matches_reference(read_back_vertex_shader(crowd.characters[2]), mesh, idx, w, pals[0])
+    with pytest.raises(ValueError, match="2 palettes for a crowd of 3"):
+        crowd.upload_palettes(pals[:2])
+    with pytest.raises(ValueError, match="at least 1 character"):
+        SkinnedCrowdGpu(gpu, mesh, idx, w, 40, count=0)
+
+
+def test_renderer_makes_one_crowd_per_skinned_mesh(gpu):
+    from engine.bench import crowd_scene
+    from engine.render import SceneRenderer
+
+    _, scene = crowd_scene(5, "compute")
+    renderer = SceneRenderer(gpu, scene, "rgba8unorm-srgb")
+    assert [(c.count, m) for c, m in renderer.crowds] == [(5, [0, 1, 2, 3, 4])]
+    assert [m.slot for m in renderer.skinned_meshes] == [0, 1, 2, 3, 4]
+
+
 def test_software_method_fills_the_same_output_buffer(gpu):
     mesh, idx, w = skinned_tube(10, 8, 6)
     skinned = SkinnedMeshGpu(gpu, mesh, idx, w, 6)
@@ -273,14 +319,15 @@ def test_bad_skin_data_is_refused(gpu):
 
 def test_wgsl_bindings_match_layouts():
     text = (shader_root() / "common" / "skinning.wgsl").read_text()
-    m = re.search(r"@group\((\d+)\)\s*@binding\((\d+)\)\s*var<storage, read> palette", text)
+    m = re.search(r"@group\((\d+)\)\s*@binding\((\d+)\)\s*var<storage, read> palette: array<vec4f>", text)
     assert m and (int(m.group(1)), int(m.group(2))) == (layouts.GROUP_SKIN, layouts.BINDING_PALETTE)
     compute = (shader_root() / "passes" / "skin_compute.wgsl").read_text()
     found = {name: (int(g), int(b)) for g, b, name in
              re.findall(r"@group\((\d+)\)\s*@binding\((\d+)\)\s*var<[^>]*>\s*(\w+)", compute)}
     assert found == {"src": (layouts.GROUP_SKIN, layouts.BINDING_SKIN_SOURCE),
                      "influences": (layouts.GROUP_SKIN, layouts.BINDING_SKIN_INFLUENCES),
-                     "dst": (layouts.GROUP_SKIN, layouts.BINDING_SKIN_OUTPUT)}
+                     "dst": (layouts.GROUP_SKIN, layouts.BINDING_SKIN_OUTPUT),
+                     "params": (layouts.GROUP_SKIN, layouts.BINDING_SKIN_PARAMS)}
     assert layouts.SKIN_WORKGROUP_SIZE == 64
 
 
