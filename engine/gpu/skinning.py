@@ -305,12 +305,17 @@ def dispatch_all(cpass, crowds: Sequence[SkinnedCrowdGpu]) -> None:
             c.dispatch_bound(cpass)
 
 
-def skin_compute_pipeline(ctx):
-    """The pre-skinning compute pipeline (cached; the PipelineCache holds any pipeline kind)."""
-    key = ("skin-compute", layouts.SKIN_WORKGROUP_SIZE)
+def skin_compute_pipeline(ctx, copy_only: bool = False):
+    """The pre-skinning compute pipeline (cached; the PipelineCache holds any pipeline kind).
+
+    copy_only: the same shader with the skinning left out (bind pose copied through), the floor
+    tests/bench/bench_skinning_gpu.py measures the real one against.
+    """
+    key = ("skin-compute", layouts.SKIN_WORKGROUP_SIZE, copy_only)
 
     def make(device):
-        module = ctx.shaders.get(COMPUTE_SHADER, {"WORKGROUP_SIZE": layouts.SKIN_WORKGROUP_SIZE})
+        defines = {"WORKGROUP_SIZE": layouts.SKIN_WORKGROUP_SIZE} | ({"COPY_ONLY": 1} if copy_only else {})
+        module = ctx.shaders.get(COMPUTE_SHADER, defines)
         layout = device.create_pipeline_layout(
             label="skin-compute",
             bind_group_layouts=_padded(ctx, {layouts.GROUP_SKIN: _layout(ctx, "skin-compute", COMPUTE_ENTRIES)}))

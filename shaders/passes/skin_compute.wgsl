@@ -27,9 +27,15 @@ fn cs_main(@builtin(global_invocation_id) id: vec3u) {
   }
   let a = src[2u * i];
   let b = src[2u * i + 1u];
+  let o = 2u * (id.y * n + i);
+#ifdef COPY_ONLY
+  // tests/bench/bench_skinning_gpu.py's floor: the same dispatch, loads and stores, no skinning
+  dst[o] = a;
+  dst[o + 1u] = b;
+#else
   let inf = influences[i];
   let s = skin_vertex(id.y * params.palette_stride, a.xyz, vec3f(a.w, b.xy), inf.bones, inf.weights);
-  let o = 2u * (id.y * n + i);
   dst[o] = vec4f(s.position, s.normal.x);
   dst[o + 1u] = vec4f(s.normal.yz, b.zw);
+#endif
 }

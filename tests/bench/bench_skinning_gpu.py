@@ -10,7 +10,10 @@ frame), drawn lit at the given size. Medians after warm-up, per row and n:
   frame_ms  the whole frame, waiting for the GPU included
   skin_ms   time of the skinning alone, from waited-for submissions apart from the frame:
             compute        palettes + compute pass + a 16-byte read-back, minus the same
-                           without the dispatches
+                           without the dispatch
+            copy           the same with the compute shader's COPY_ONLY variant: the bind pose
+                           copied through, no skinning. The floor of any compute pre-skinning
+                           on this adapter (dispatch, invocations, vertex loads and stores)
             vertex-shader  the forward pass into a 32x18 target (vertex work, no fill),
                            SKINNED minus the same draws of already-skinned buffers
             Wall-clock differences: lavapipe's timestamps put a compute pass at ~0 ms (its
@@ -33,7 +36,13 @@ import wgpu
 from engine import d3dx
 from engine.drawlist import Camera, DrawList, Light, Material
 from engine.gpu.context import get_context
-from engine.gpu.skinning import SkinMethod, SkinnedCrowdGpu, SkinnedDraw, SkinnedForwardPass
+from engine.gpu.skinning import (
+    SkinMethod,
+    SkinnedCrowdGpu,
+    SkinnedDraw,
+    SkinnedForwardPass,
+    skin_compute_pipeline,
+)
 from engine.gpu.timing import PassTimer
 from engine.passes.forward import DEPTH_FORMAT, SceneGpu, ViewUniforms
 from engine.skin.software import skin_vertices
@@ -142,8 +151,10 @@ class Crowd:
         target.sync()
         return cpu
 
-    def skin_alone(self, f: int, pal: np.ndarray, dispatch: bool = True) -> float:
-        """COMPUTE's pass in its own submission, waited for by reading back part of its output."""
+    def skin_alone(self, f: int, pal: np.ndarray, dispatch: str | None = "skin") -> float:
+        """COMPUTE's pass in its own submission, waited for by reading back part of its output.
+
+        dispatch: "skin" (the real shader), "copy" (its COPY_ONLY floor) or None (no dispatch)."""
         t0 = time.perf_counter()
         timer = self.timer
         timer.begin_frame()
@@ -151,7 +162,8 @@ class Crowd:
         enc = self.ctx.device.create_command_encoder()
         cpass = enc.begin_compute_pass(timestamp_writes=timer.timestamp_writes("skin"))
         if dispatch:
-            self.passes[CS].dispatch(cpass)
+            cpass.set_pipeline(skin_compute_pipeline(self.ctx, copy_only=dispatch == "copy"))
+            self.crowd.dispatch_bound(cpass)
         cpass.end()
         enc.copy_buffer_to_buffer(self.crowd.output_buffer, self.chars[-1].output_offset, self.readback, 0, 16)
         timer.end_frame(enc)
@@ -169,7 +181,8 @@ class Crowd:
             "compute": lambda f: self.frame(CS, f, pal, self.size),
             STATIC: lambda f: self.frame(STATIC, f, pal, self.size),
             "compute-alone": lambda f: self.skin_alone(f, pal),
-            "no-dispatch-alone": lambda f: self.skin_alone(f, pal, dispatch=False),
+            "copy-alone": lambda f: self.skin_alone(f, pal, dispatch="copy"),
+            "no-dispatch-alone": lambda f: self.skin_alone(f, pal, dispatch=None),
             "vertex-shader" + small: lambda f: self.frame(VS, f, pal, SMALL),
             STATIC + small: lambda f: self.frame(STATIC, f, pal, SMALL),
         }
@@ -197,8 +210,10 @@ class Crowd:
                       "gpu_skin_pass_ms": med["skin"], "gpu_forward_ms": med["forward"], "frames": len(wall[r])}
         vs_skin = out["vertex-shader" + small]["frame_ms"] - out[STATIC + small]["frame_ms"]
         cs_skin = out["compute-alone"]["frame_ms"] - out["no-dispatch-alone"]["frame_ms"]
+        copy = out["copy-alone"]["frame_ms"] - out["no-dispatch-alone"]["frame_ms"]
         for r, rec in out.items():
-            rec["skin_ms"] = vs_skin if r.startswith("vertex-shader") else cs_skin if r.startswith("compute") else None
+            rec["skin_ms"] = (vs_skin if r.startswith("vertex-shader") else cs_skin if r.startswith("compute")
+                              else copy if r.startswith("copy") else None)
         return out
 
 

@@ -19,6 +19,7 @@ from engine.gpu.skinning import (
     read_back_compute,
     read_back_output,
     read_back_vertex_shader,
+    skin_compute_pipeline,
 )
 from engine.passes.forward import DEPTH_FORMAT, SceneGpu, ViewUniforms
 from engine.renderstate import RenderState
@@ -273,6 +274,21 @@ def test_crowd_skins_every_character_in_one_dispatch(gpu):
         crowd.upload_palettes(pals[:2])
     with pytest.raises(ValueError, match="at least 1 character"):
         SkinnedCrowdGpu(gpu, mesh, idx, w, 40, count=0)
+
+
+def test_copy_only_variant_copies_the_bind_pose(gpu):
+    # the benchmark's floor must be the same dispatch doing no skinning, not something cheaper
+    mesh, idx, w = skinned_tube(10, 8, 6)
+    crowd = SkinnedCrowdGpu(gpu, mesh, idx, w, 6, count=2)
+    crowd.upload_palettes([bend(6, 4.0, 0.3)] * 2)
+    enc = gpu.device.create_command_encoder()
+    cpass = enc.begin_compute_pass()
+    cpass.set_pipeline(skin_compute_pipeline(gpu, copy_only=True))
+    crowd.dispatch_bound(cpass)
+    cpass.end()
+    gpu.queue.submit([enc.finish()])
+    for ch in crowd.characters:
+        np.testing.assert_array_equal(read_back_output(ch), mesh.interleaved())
 
 
 def test_renderer_makes_one_crowd_per_skinned_mesh(gpu):
