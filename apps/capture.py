@@ -76,6 +76,10 @@ def add_parser(sub) -> None:
                    help="print per-pass CPU and GPU times of the last frame (a first frame includes "
                         "pipeline creation)")
     p.add_argument("--plan", help="also write the compiled render-graph plan (.dot or .mmd)")
+    p.add_argument("--walk", metavar="KEYS:SECONDS,...",
+                   help="walk the camera by these key presses from the scene's camera (keys of `xframe "
+                        "walk`, e.g. w:2,right:0.5,w+shift:1); frame i shows the walk at i/fps seconds, "
+                        "a single frame its end")
     p.set_defaults(run=run)
 
 
@@ -91,6 +95,11 @@ def run(args: argparse.Namespace) -> int:
     if args.time != args.time or args.time < 0:
         raise InputError(f"--time {args.time}: must be a non-negative number of seconds")
     state = parse_states(args.state) if args.state else None
+    script = None
+    if args.walk is not None:
+        from engine.walk import parse_script
+
+        script = parse_script(args.walk)
     load_scene(args.scene, args.set_name, args.skinning)  # bad scenes and files fail before any GPU work
     paths = frame_paths(Path(args.out), args.frames)
     check_writable(paths[0])
@@ -103,8 +112,18 @@ def run(args: argparse.Namespace) -> int:
                                               skinning=args.skinning))
     if state is not None:
         cap.renderer.set_state(state)
+    player = None
+    if script is not None:
+        from engine.walk import WalkArea, WalkCamera, WalkPlayer
+
+        scene = cap.scene
+        player = WalkPlayer(script, WalkCamera.from_camera(scene.camera, WalkArea.of_scene(scene, scene.camera.eye[1])))
     for i, path in enumerate(paths):
-        write_png(path, cap.frame(args.time + i / args.fps))
+        walked = i / args.fps if len(paths) > 1 or script is None else script.duration
+        if player is not None:
+            player.advance_to(walked)
+            cap.scene.camera = player.walker.camera()
+        write_png(path, cap.frame(args.time + walked))
     print(paths[0] if len(paths) == 1 else f"{paths[0]} .. {paths[-1]} ({len(paths)} frames)")
     if args.plan:
         from engine.graph import to_dot, to_mermaid

@@ -13,9 +13,9 @@ import sys
 from engine.errors import InputError, SetupError
 
 # sub-command -> module under xframe_apps; imported lazily so `xframe info` never loads wgpu.
-# `walk` joins when it exists; until then it is absent.
 COMMANDS = {
     "view": "viewer",
+    "walk": "walk",
     "capture": "capture",
     "info": "info",
     "bench": "bench",

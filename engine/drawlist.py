@@ -160,6 +160,22 @@ class DrawList:
         if len(self.worlds) != len(self.instances):
             raise ValueError(f"{len(self.instances)} instances but {len(self.worlds)} world matrices")
 
+    def instance_bounds(self) -> np.ndarray:
+        """(N, 2, 3) world-space axis-aligned boxes (min, max) of the instances as placed now.
+
+        Each mesh's bind-pose box, its 8 corners through the instance's world matrix (row vectors),
+        for every instance at once. An empty mesh gives a box at its origin.
+        """
+        local = np.zeros((len(self.meshes), 2, 3), np.float32)
+        for k, m in enumerate(self.meshes):
+            if len(m.positions):
+                local[k] = m.positions.min(axis=0), m.positions.max(axis=0)
+        boxes = local[[i.mesh for i in self.instances]] if self.instances else np.zeros((0, 2, 3), np.float32)
+        pick = np.array([[(c >> a) & 1 for a in range(3)] for c in range(8)])  # corner -> min/max per axis
+        corners = boxes[:, pick, np.arange(3)]  # (N, 8, 3)
+        world = corners @ self.worlds[:, :3, :3] + self.worlds[:, None, 3, :3]
+        return np.stack([world.min(axis=1), world.max(axis=1)], axis=1)
+
     @classmethod
     def place(cls, meshes, materials, placed, camera, **kw) -> DrawList:
         """Build from (mesh, material, world) triples; world None means identity."""

@@ -1,0 +1,87 @@
+"""`xframe walk`: a keyboard-driven walkthrough of a scene in a window (engine.walk's keys)."""
+from __future__ import annotations
+
+import argparse
+import time
+
+from engine.walk import KEYS
+
+HELP = ("keys: w/s or up/down walk, a/d strafe, left/right turn, pgup/pgdn look, home level, "
+        "shift run, esc quit")
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("walk", help="walk through a scene with the keyboard",
+                       description="Walk through a scene in a window. " + HELP + ".")
+    p.add_argument("scene", nargs="?", default="demo", help="built-in scene name or FILE.x (default: demo)")
+    p.add_argument("--size", default="1280x720", help="initial window size WIDTHxHEIGHT")
+    p.add_argument("--frames", type=int, default=0, help="quit after N frames (0: run until closed)")
+    p.add_argument("--walk", metavar="KEYS:SECONDS,...",
+                   help="play these key presses instead of reading the keyboard, e.g. w:2,right:0.5")
+    p.set_defaults(run=run)
+
+
+def glfw_keys(glfw) -> dict[str, tuple[int, ...]]:
+    """engine.walk key name -> glfw key codes."""
+    codes = {"w": (glfw.KEY_W,), "s": (glfw.KEY_S,), "a": (glfw.KEY_A,), "d": (glfw.KEY_D,),
+             "up": (glfw.KEY_UP,), "down": (glfw.KEY_DOWN,), "left": (glfw.KEY_LEFT,), "right": (glfw.KEY_RIGHT,),
+             "pgup": (glfw.KEY_PAGE_UP,), "pgdn": (glfw.KEY_PAGE_DOWN,), "home": (glfw.KEY_HOME,),
+             "shift": (glfw.KEY_LEFT_SHIFT, glfw.KEY_RIGHT_SHIFT)}
+    assert set(codes) == set(KEYS)
+    return codes
+
+
+def run(args: argparse.Namespace) -> int:
+    from xframe_apps.capture import parse_size
+
+    from engine.capture import load_scene
+    from engine.errors import InputError
+    from engine.walk import WalkArea, WalkCamera, WalkInput, WalkPlayer, parse_script
+
+    width, height = parse_size(args.size)
+    if args.frames < 0:
+        raise InputError(f"--frames {args.frames}: must be 0 (run until closed) or more")
+    script = parse_script(args.walk) if args.walk else None
+    scene, animate = load_scene(args.scene)
+
+    from engine.gpu.context import get_context
+    from engine.render import SceneRenderer
+    from engine.targets.window import WindowTarget
+
+    ctx = get_context()
+    win = WindowTarget(ctx, f"xframe walk - {args.scene}", width, height)
+    renderer = SceneRenderer(ctx, scene, win.format)
+    animate(scene, 0.0)
+    walker = WalkCamera.from_camera(scene.camera, WalkArea.of_scene(scene, scene.camera.eye[1]))
+    player = WalkPlayer(script, walker) if script else None
+    glfw = win.glfw
+    codes = glfw_keys(glfw)
+    print(HELP)
+    start = last = time.perf_counter()
+    frames = 0
+    try:
+        while not win.should_close:
+            glfw.poll_events()
+            if glfw.get_key(win.window, glfw.KEY_ESCAPE) == glfw.PRESS:
+                break
+            now = time.perf_counter()
+            dt, last = min(now - last, 0.1), now  # a stall (window drag) is not a long walk
+            if player is not None:
+                player.advance_to(now - start)
+            else:
+                held = [k for k, cs in codes.items() if any(glfw.get_key(win.window, c) == glfw.PRESS for c in cs)]
+                walker.update(dt, WalkInput.from_keys(held))
+            views = win.acquire()
+            if views is None:  # minimised: wait for events instead of spinning
+                glfw.wait_events_timeout(0.1)
+                continue
+            animate(scene, now - start)
+            scene.camera = walker.camera()
+            renderer.render(*views)
+            win.present()
+            frames += 1
+            if args.frames and frames >= args.frames:
+                break
+    finally:
+        win.close()
+    return 0
