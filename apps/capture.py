@@ -76,6 +76,8 @@ def add_parser(sub) -> None:
                    help="print per-pass CPU and GPU times of the last frame (a first frame includes "
                         "pipeline creation)")
     p.add_argument("--plan", help="also write the compiled render-graph plan (.dot or .mmd)")
+    p.add_argument("--panel", action="store_true",
+                   help="draw the viewer's imgui panel over the frame (as `xframe view` shows it)")
     p.add_argument("--walk", metavar="KEYS:SECONDS,...",
                    help="walk the camera by these key presses from the scene's camera (keys of `xframe "
                         "walk`, e.g. w:2,right:0.5,w+shift:1); frame i shows the walk at i/fps seconds, "
@@ -95,6 +97,8 @@ def run(args: argparse.Namespace) -> int:
     if args.time != args.time or args.time < 0:
         raise InputError(f"--time {args.time}: must be a non-negative number of seconds")
     state = parse_states(args.state) if args.state else None
+    if args.panel and state is not None:
+        raise InputError("--panel with --state: the panel's controls set the render states; use one of them")
     script = None
     if args.walk is not None:
         from engine.walk import parse_script
@@ -108,8 +112,28 @@ def run(args: argparse.Namespace) -> int:
 
     from engine.gpu.context import get_context
 
+    panel = None
+
+    def make_panel(ctx, color_format, scene):
+        nonlocal panel
+        from xframe_apps.panel import ViewerPanel
+        from xframe_apps.viewer import scene_facts
+
+        panel = ViewerPanel(ctx, color_format, facts=scene_facts(ctx, scene))
+        return panel.draw
+
     cap = Capturer(get_context(), CaptureSpec(args.scene, width, height, set_name=args.set_name,
-                                              skinning=args.skinning))
+                                              skinning=args.skinning),
+                   overlay_factory=make_panel if args.panel else None)
+    if panel is not None:
+        import time
+
+        panel.timer = cap.renderer.timer
+        for _ in range(3):  # imgui fits the panel to its contents over the first frames
+            t0 = time.perf_counter()
+            cap.frame(args.time)
+            panel.frame_ms = (time.perf_counter() - t0) * 1e3
+        cap.renderer.timer.wait_all()
     if state is not None:
         cap.renderer.set_state(state)
     player = None

@@ -1,4 +1,4 @@
-"""`xframe view`: the desktop viewer (glfw window; Esc or closing the window quits)."""
+"""`xframe view`: the desktop viewer (glfw window, imgui panel; Esc or closing the window quits)."""
 from __future__ import annotations
 
 import argparse
@@ -7,27 +7,44 @@ import time
 
 def add_parser(sub) -> None:
     p = sub.add_parser("view", help="open the desktop viewer", description="Show a scene in a window.")
-    p.add_argument("scene", nargs="?", default="demo", help="built-in scene name (default: demo)")
+    p.add_argument("scene", nargs="?", default="demo", help="built-in scene name or FILE.x (default: demo)")
     p.add_argument("--size", default="1280x720", help="initial window size WIDTHxHEIGHT")
     p.add_argument("--frames", type=int, default=0, help="quit after N frames (0: run until closed)")
+    p.add_argument("--no-panel", action="store_true", help="without the imgui panel")
     p.set_defaults(run=run)
+
+
+def scene_facts(ctx, scene) -> dict[str, str]:
+    tris = sum(len(scene.meshes[i.mesh].indices) // 3 for i in scene.instances)
+    return {"adapter": ctx.describe().split(" (")[0], "objects": f"{len(scene.instances)}, {tris} triangles",
+            "skinned": f"{len(scene.skins)} ({scene.skin_method})" if scene.skins else "none"}
 
 
 def run(args: argparse.Namespace) -> int:
     from xframe_apps.capture import parse_size
 
     from engine.capture import load_scene
+    from engine.errors import InputError
+
+    width, height = parse_size(args.size)
+    if args.frames < 0:
+        raise InputError(f"--frames {args.frames}: must be 0 (run until closed) or more")
+    scene, animate = load_scene(args.scene)
+
     from engine.gpu.context import get_context
     from engine.render import SceneRenderer
     from engine.targets.window import WindowTarget
 
-    width, height = parse_size(args.size)
-    scene, animate = load_scene(args.scene)
     ctx = get_context()
     win = WindowTarget(ctx, f"xframe - {args.scene}", width, height)
-    renderer = SceneRenderer(ctx, scene, win.format)
+    panel = None
+    if not args.no_panel:
+        from xframe_apps.panel import ViewerPanel
+
+        panel = ViewerPanel(ctx, win.format, facts=scene_facts(ctx, scene))
+    renderer = SceneRenderer(ctx, scene, win.format, overlay=panel.draw if panel else None)
     glfw = win.glfw
-    start, frames = time.perf_counter(), 0
+    last, t, frames = time.perf_counter(), 0.0, 0
     try:
         while not win.should_close:
             glfw.poll_events()
@@ -37,7 +54,26 @@ def run(args: argparse.Namespace) -> int:
             if views is None:  # minimised: wait for events instead of spinning
                 glfw.wait_events_timeout(0.1)
                 continue
-            animate(scene, time.perf_counter() - start)
+            now = time.perf_counter()
+            dt, last = now - last, now
+            if panel is not None:
+                c = panel.controls
+                if c.changed:
+                    renderer.set_state(c.render_state())
+                    c.changed = False
+                if not c.paused:
+                    t += dt * c.speed
+                # cursor in window coordinates, scaled to the framebuffer the panel is laid out in
+                wx, wy = glfw.get_window_size(win.window)
+                sx, sy = views[1] / max(wx, 1), views[2] / max(wy, 1)
+                cx, cy = glfw.get_cursor_pos(win.window)
+                buttons = tuple(glfw.get_mouse_button(win.window, b) == glfw.PRESS for b in range(3))
+                panel.feed((cx * sx, cy * sy), buttons, dt)
+                panel.timer = renderer.timer
+                panel.frame_ms += (dt * 1e3 - panel.frame_ms) * 0.1  # smoothed over ~10 frames
+            else:
+                t += dt
+            animate(scene, t)
             renderer.render(*views)
             win.present()
             frames += 1

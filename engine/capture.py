@@ -42,7 +42,8 @@ def load_scene(name: str, set_name: str | None = None, skinning: str = "vertex-s
 class Capturer:
     """Keeps target and renderer between frames so a sequence allocates nothing per frame."""
 
-    def __init__(self, ctx, spec: CaptureSpec):
+    def __init__(self, ctx, spec: CaptureSpec, overlay_factory=None):
+        """overlay_factory(ctx, color_format, scene) -> overlay callable (SceneRenderer's)."""
         from engine.render import SceneRenderer
         from engine.targets.offscreen import OffscreenTarget
 
@@ -50,7 +51,8 @@ class Capturer:
         self.spec = spec
         self.scene, self._animate = load_scene(spec.scene, spec.set_name, spec.skinning)
         self.target = OffscreenTarget(ctx, spec.width, spec.height, spec.color_space)
-        self.renderer = SceneRenderer(ctx, self.scene, self.target.format)
+        overlay = overlay_factory(ctx, self.target.format, self.scene) if overlay_factory else None
+        self.renderer = SceneRenderer(ctx, self.scene, self.target.format, overlay=overlay)
 
     def frame(self, t: float) -> np.ndarray:
         self._animate(self.scene, t)

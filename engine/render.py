@@ -2,7 +2,7 @@
 
 Graph per frame: a compute pass that pre-skins the characters (COMPUTE skinning only), one pass
 per RenderView (a second camera into its own texture: a monitor), then the main forward pass
-into the imported output, sampling those textures.
+into the imported output, sampling those textures, and an optional overlay pass over it.
 """
 from __future__ import annotations
 
@@ -15,9 +15,14 @@ RT_FORMAT = "rgba8unorm-srgb"
 
 
 class SceneRenderer:
-    def __init__(self, ctx, scene: DrawList, color_format: str, depth_format: str = DEPTH_FORMAT):
+    """overlay: optional callable(rpass, width, height) drawn over the finished frame in a last
+    pass that loads the output (the viewer's imgui panel)."""
+
+    def __init__(self, ctx, scene: DrawList, color_format: str, depth_format: str = DEPTH_FORMAT,
+                 overlay=None):
         self.ctx = ctx
         self.scene = scene
+        self.overlay = overlay
         self.color_format = color_format
         self.scene_gpu = SceneGpu(ctx, scene)
         skinned = {b.instance for b in scene.skins}
@@ -80,6 +85,10 @@ class SceneRenderer:
             p.write_color("output", clear=self.scene.clear_color)
             p.write_depth("depth", TextureDesc(depth_format), clear=1.0, stencil_clear=0)
             p.set_execute(self._main_pass)
+        if self.overlay is not None:
+            with g.add_pass("overlay") as p:
+                p.write_color("output")  # no clear: loads the frame and draws over it
+                p.set_execute(lambda pc: self.overlay(pc.rpass, *pc.extent))
         return g
 
     def _view_pass(self, view, uniforms, fpass):

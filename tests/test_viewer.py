@@ -15,9 +15,10 @@ needs_display = pytest.mark.skipif(not os.environ.get("DISPLAY") and not os.envi
 
 @pytest.mark.window
 @needs_display
-def test_viewer_renders_frames_in_a_window(gpu):
+@pytest.mark.parametrize("extra", [[], ["--no-panel"]])
+def test_viewer_renders_frames_in_a_window(gpu, extra):
     exe = sys.executable.replace("python", "xframe")
-    r = subprocess.run([exe, "view", "demo", "--size", "320x180", "--frames", "5"],
+    r = subprocess.run([exe, "view", "demo", "--size", "320x180", "--frames", "5", *extra],
                        capture_output=True, text=True, timeout=120, check=False)
     assert r.returncode == 0, r.stderr
 
