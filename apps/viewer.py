@@ -44,16 +44,9 @@ def run(args: argparse.Namespace) -> int:
         panel = ViewerPanel(ctx, win.format, facts=scene_facts(ctx, scene))
     renderer = SceneRenderer(ctx, scene, win.format, overlay=panel.draw if panel else None)
     glfw = win.glfw
-    last, t, frames = time.perf_counter(), 0.0, 0
+    last, t = time.perf_counter(), 0.0
     try:
-        while not win.should_close:
-            glfw.poll_events()
-            if glfw.get_key(win.window, glfw.KEY_ESCAPE) == glfw.PRESS:
-                break
-            views = win.acquire()
-            if views is None:  # minimised: wait for events instead of spinning
-                glfw.wait_events_timeout(0.1)
-                continue
+        for views in win.frames(args.frames):
             now = time.perf_counter()
             dt, last = now - last, now
             if panel is not None:
@@ -75,10 +68,6 @@ def run(args: argparse.Namespace) -> int:
                 t += dt
             animate(scene, t)
             renderer.render(*views)
-            win.present()
-            frames += 1
-            if args.frames and frames >= args.frames:
-                break
     finally:
         win.close()
     return 0

@@ -58,12 +58,8 @@ def run(args: argparse.Namespace) -> int:
     codes = glfw_keys(glfw)
     print(HELP)
     start = last = time.perf_counter()
-    frames = 0
     try:
-        while not win.should_close:
-            glfw.poll_events()
-            if glfw.get_key(win.window, glfw.KEY_ESCAPE) == glfw.PRESS:
-                break
+        for views in win.frames(args.frames):
             now = time.perf_counter()
             dt, last = min(now - last, 0.1), now  # a stall (window drag) is not a long walk
             if player is not None:
@@ -71,17 +67,9 @@ def run(args: argparse.Namespace) -> int:
             else:
                 held = [k for k, cs in codes.items() if any(glfw.get_key(win.window, c) == glfw.PRESS for c in cs)]
                 walker.update(dt, WalkInput.from_keys(held))
-            views = win.acquire()
-            if views is None:  # minimised: wait for events instead of spinning
-                glfw.wait_events_timeout(0.1)
-                continue
             animate(scene, now - start)
             scene.camera = walker.camera()
             renderer.render(*views)
-            win.present()
-            frames += 1
-            if args.frames and frames >= args.frames:
-                break
     finally:
         win.close()
     return 0

@@ -70,5 +70,24 @@ class WindowTarget:
     def present(self) -> None:
         self.canvas.present()
 
+    def frames(self, limit: int = 0):
+        """The front-ends' loop: yields (output, w, h) once a frame, presenting after each, until
+        the window closes, Esc is pressed or `limit` frames are shown (0: no limit). While
+        minimised it waits for events instead of spinning."""
+        glfw, shown = self.glfw, 0
+        while not self.should_close:
+            glfw.poll_events()
+            if glfw.get_key(self.window, glfw.KEY_ESCAPE) == glfw.PRESS:
+                return
+            views = self.acquire()
+            if views is None:
+                glfw.wait_events_timeout(0.1)
+                continue
+            yield views
+            self.present()
+            shown += 1
+            if limit and shown >= limit:
+                return
+
     def close(self) -> None:
         self.glfw.destroy_window(self.window)
