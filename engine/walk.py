@@ -30,6 +30,7 @@ LOOK_RATE = math.pi / 3
 PITCH_LIMIT = math.radians(80.0)
 RADIUS = 0.3  # how close the eye comes to an obstacle or the edge of the ground
 STEP = 1.0 / 60.0  # scripted walks advance in fixed steps: the same path at any output fps
+SCALE_SIZE = 20.0  # scenes larger across than this walk faster (WalkArea.scale)
 
 # key name -> (input field, value); "shift" and "home" are flags
 KEYS = {
@@ -66,13 +67,21 @@ class WalkInput:
 
 
 class WalkArea:
-    """Where the eye may go: the ground's x-z rectangle less RADIUS, outside the obstacles."""
+    """Where the eye may go: the ground's x-z rectangle less the eye radius, outside the obstacles.
+
+    `scale` multiplies walking speed and eye radius: 1 for scenes up to SCALE_SIZE across
+    (metre-sized worlds like the demo), their size / SCALE_SIZE beyond, so a .x model a few
+    hundred units tall is walked around in seconds too. `bounds` is the scene's box (min, max).
+    """
 
     def __init__(self, ground: tuple[float, float, float, float] | None = None,
-                 obstacles: np.ndarray | None = None, radius: float = RADIUS):
+                 obstacles: np.ndarray | None = None, radius: float = RADIUS, scale: float = 1.0,
+                 bounds: np.ndarray | None = None):
         self.ground = ground  # (xmin, zmin, xmax, zmax) or None: unbounded
         self.obstacles = np.zeros((0, 4)) if obstacles is None else np.asarray(obstacles, np.float64).reshape(-1, 4)
         self.radius = radius
+        self.scale = scale
+        self.bounds = bounds
 
     @classmethod
     def of_scene(cls, scene: DrawList, eye_height: float, radius: float = RADIUS) -> WalkArea:
@@ -82,6 +91,9 @@ class WalkArea:
         boxes = scene.instance_bounds().astype(np.float64)
         if not len(boxes):
             return cls(None, None, radius)
+        bounds = np.stack([boxes[:, 0].min(axis=0), boxes[:, 1].max(axis=0)])
+        scale = max(1.0, float(np.linalg.norm(bounds[1] - bounds[0])) / SCALE_SIZE)
+        radius *= scale
         height = boxes[:, 1, 1] - boxes[:, 0, 1]
         flat = height < 0.05
         ground = None
@@ -94,7 +106,7 @@ class WalkArea:
         # standing objects: they reach below the eye and above the floor
         solid = ~flat & (boxes[:, 0, 1] < eye_height) & (boxes[:, 1, 1] > floor + 0.05)
         obstacles = boxes[solid][:, :, [0, 2]].reshape(-1, 4)  # xmin, zmin, xmax, zmax
-        return cls(ground, obstacles, radius)
+        return cls(ground, obstacles, radius, scale, bounds)
 
     def resolve(self, x: float, z: float) -> tuple[float, float]:
         """The nearest allowed point: pushed out of obstacles, then clamped to the ground."""
@@ -137,11 +149,19 @@ class WalkCamera:
 
     @classmethod
     def from_camera(cls, cam: Camera, area: WalkArea | None = None) -> WalkCamera:
-        """Start where `cam` stands, looking where it looks."""
+        """Start where `cam` stands, looking where it looks. The depth range is widened to the
+        walk: near enough for the eye radius (an auto-framing camera's near plane sits just in
+        front of the model), far enough to see the whole scene from anywhere in it."""
         d = np.subtract(cam.at, cam.eye).astype(np.float64)
         n = np.linalg.norm(d)
         yaw, pitch = (0.0, 0.0) if n == 0 else (math.atan2(d[0], d[2]), math.asin(np.clip(d[1] / n, -1, 1)))
-        return cls(cam.eye, yaw, pitch, area=area, fovy=cam.fovy, znear=cam.znear, zfar=cam.zfar)
+        znear, zfar = float(cam.znear), float(cam.zfar)
+        if area is not None:
+            znear = min(znear, 0.5 * area.radius)
+            if area.bounds is not None:
+                far = np.max(np.abs(area.bounds - np.asarray(cam.eye, np.float64)), axis=0)
+                zfar = max(zfar, 2.0 * float(np.linalg.norm(far)))
+        return cls(cam.eye, yaw, pitch, area=area, fovy=cam.fovy, znear=znear, zfar=zfar)
 
     @property
     def eye(self) -> tuple[float, float, float]:
@@ -162,7 +182,8 @@ class WalkCamera:
         length = math.hypot(side, ahead)
         if length == 0.0:
             return
-        scale = WALK_SPEED * (RUN_FACTOR if inp.run else 1.0) * dt / max(1.0, length)  # diagonals: no faster
+        speed = WALK_SPEED * self.area.scale * (RUN_FACTOR if inp.run else 1.0)
+        scale = speed * dt / max(1.0, length)  # a diagonal is no faster than a straight walk
         s, c = math.sin(self.yaw), math.cos(self.yaw)
         # right = (cos yaw, 0, -sin yaw), ahead on the ground = (sin yaw, 0, cos yaw)
         dx, dz = scale * (side * c + ahead * s), scale * (ahead * c - side * s)

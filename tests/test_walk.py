@@ -188,3 +188,23 @@ def test_walk_imports_no_wgpu():
     code = ("import sys, engine.walk, engine.scenes.demo\n"
             "assert 'wgpu' not in sys.modules, sorted(m for m in sys.modules if 'wgpu' in m)\n")
     subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
+
+
+def test_big_scenes_walk_faster_and_the_depth_range_covers_the_walk():
+    from engine import d3dx
+    from engine.drawlist import DrawList, Material
+    from engine.scenes import primitives
+    from engine.walk import SCALE_SIZE
+
+    big = primitives.box("statue", (100.0, 300.0, 100.0))  # a .x model in centimetres, say
+    scene = DrawList.place([big], [Material("m")], [(0, 0, d3dx.translation(0.0, 150.0, 0.0))],
+                           Camera(eye=(0, 150, -600), at=(0, 150, 0), znear=440.0, zfar=700.0))
+    area = WalkArea.of_scene(scene, eye_height=150.0)
+    size = math.dist(*scene.instance_bounds()[0])
+    assert area.scale == pytest.approx(size / SCALE_SIZE) and area.radius == pytest.approx(RADIUS * area.scale)
+    w = WalkCamera.from_camera(scene.camera, area)
+    assert w.znear <= area.radius / 2 and w.zfar >= 2 * 600
+    w.update(1.0, keys("w"))
+    assert w.z == pytest.approx(-600 + WALK_SPEED * area.scale)
+    w.update(60.0, keys("w"))  # into the statue: stopped by its box
+    assert w.z == pytest.approx(-50.0 - area.radius)
