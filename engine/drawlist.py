@@ -139,12 +139,14 @@ class DrawList:
     skins: list[SkinBinding] = field(default_factory=list)
     skin_method: str = "vertex-shader"  # software | vertex-shader | compute (engine.gpu.skinning)
     state: dict = field(default_factory=dict)  # the scene module's own bookkeeping for animate()
+    shadows: list = field(default_factory=list)  # engine.shadows.PlanarShadow, main view only
 
     def append(self, other: DrawList, placement: np.ndarray) -> tuple[int, int]:
         """Add `other`'s meshes, materials, instances (placed by `placement`) and skins.
 
         Returns (first instance, count) of the added instances. Skin bindings keep sharing their
-        palette arrays with `other`, so posing `other` poses the copy.
+        palette arrays with `other`, so posing `other` poses the copy. `other`'s planar shadows
+        are not carried over: add shadows to the combined list.
         """
         m0, mt0, k0 = len(self.meshes), len(self.materials), len(self.instances)
         self.meshes += other.meshes
@@ -159,6 +161,28 @@ class DrawList:
         self.worlds = np.ascontiguousarray(np.asarray(self.worlds, np.float32).reshape(-1, 4, 4))
         if len(self.worlds) != len(self.instances):
             raise ValueError(f"{len(self.instances)} instances but {len(self.worlds)} world matrices")
+
+    def add_planar_shadow(self, plane, receivers, casters=None, color=(0.0, 0.0, 0.0), opacity: float = 0.5):
+        """Shadows of `casters` (default: every instance that is not a receiver) flattened onto
+        the world-space `plane` by the light, drawn over the `receivers` (engine.shadows)."""
+        from engine.shadows import PlanarShadow
+
+        plane = tuple(float(v) for v in plane)
+        if len(plane) != 4 or not np.any(plane[:3]):
+            raise ValueError(f"planar shadow: plane {plane} needs a non-zero normal (a, b, c, d)")
+        if not 0.0 <= opacity <= 1.0:
+            raise ValueError(f"planar shadow: opacity {opacity} is not in [0, 1]")
+        n = len(self.instances)
+        receivers = tuple(int(i) for i in receivers)
+        casters = tuple(i for i in range(n) if i not in receivers) if casters is None else tuple(int(i) for i in casters)
+        bad = [i for i in (*receivers, *casters) if not 0 <= i < n]
+        if not receivers or bad:
+            raise ValueError(f"planar shadow: receivers {receivers} and casters {casters} must be "
+                             f"instances 0..{n - 1}, with at least one receiver")
+        self.materials.append(Material(f"planar-shadow-{len(self.shadows)}", diffuse=(*color, opacity), lit=False))
+        shadow = PlanarShadow(plane, receivers, casters, len(self.materials) - 1)
+        self.shadows.append(shadow)
+        return shadow
 
     def instance_bounds(self) -> np.ndarray:
         """(N, 2, 3) world-space axis-aligned boxes (min, max) of the instances as placed now.

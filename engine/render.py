@@ -2,7 +2,8 @@
 
 Graph per frame: a compute pass that pre-skins the characters (COMPUTE skinning only), one pass
 per RenderView (a second camera into its own texture: a monitor), then the main forward pass
-into the imported output, sampling those textures, and an optional overlay pass over it.
+into the imported output, sampling those textures (with the planar shadows of engine.shadows
+drawn at its end), and an optional overlay pass over it.
 """
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ from engine.drawlist import DrawList
 from engine.gpu.executor import GpuTexture, GraphRunner
 from engine.graph import BufferDesc, RenderGraph, Size, TextureDesc
 from engine.passes.forward import DEPTH_FORMAT, ForwardPass, SceneGpu, ViewUniforms
+from engine.renderstate import RenderState
 
 RT_FORMAT = "rgba8unorm-srgb"
 
@@ -26,9 +28,13 @@ class SceneRenderer:
         self.color_format = color_format
         self.scene_gpu = SceneGpu(ctx, scene)
         skinned = {b.instance for b in scene.skins}
+        receivers = {i for sh in scene.shadows for i in sh.receivers}
         self.main_view = ViewUniforms(self.scene_gpu, "main")
-        self.main_pass = ForwardPass(self.scene_gpu, color_format, depth_format, skip_instances=skinned)
+        self.main_pass = ForwardPass(self.scene_gpu, color_format, depth_format, skip_instances=skinned | receivers)
         self.skinned_pass = self._skinned_pass(depth_format) if scene.skins else None
+        self.receiver_pass = self.shadow_pass = self.skinned_shadow_pass = None
+        if scene.shadows:
+            self._shadow_passes(depth_format, skinned, receivers)
         self.rt_views = [(v, ViewUniforms(self.scene_gpu, v.name),
                           ForwardPass(self.scene_gpu, RT_FORMAT, depth_format, skip_render_target=v.name,
                                       skip_instances=skinned))
@@ -58,6 +64,36 @@ class SceneRenderer:
                  for m, b in zip(self.skinned_meshes, scene.skins)]
         return SkinnedForwardPass(self.scene_gpu, draws, self.color_format, depth_format,
                                   method=SkinMethod(scene.skin_method))
+
+    def _shadow_passes(self, depth_format: str, skinned: set, receivers: set) -> None:
+        """Planar shadows (engine.shadows) in the main view: receivers mark the stencil, then the
+        flattened casters blend once over marked pixels. A skinned caster's shadow draws the same
+        skinned vertices as the character (COMPUTE skins it once for both)."""
+        from engine.shadows import receiver_state, shadow_state
+
+        scene, sg = self.scene, self.scene_gpu
+        plain = RenderState()
+        if skinned & receivers:
+            raise ValueError(f"planar shadow: skinned instances {sorted(skinned & receivers)} cannot be receivers")
+        self.receiver_pass = ForwardPass(sg, self.color_format, depth_format, state=receiver_state(plain),
+                                         draws=[(scene.instances[i].material, scene.instances[i].mesh, i)
+                                                for i in sorted(receivers)])
+        rigid, skinned_draws = [], []
+        by_instance = {b.instance: k for k, b in enumerate(scene.skins)}
+        for sh, start in zip(scene.shadows, sg.shadow_slots):
+            for k, c in enumerate(sh.casters):
+                if c in skinned:
+                    skinned_draws.append((by_instance[c], sh.material, start + k))
+                else:
+                    rigid.append((sh.material, scene.instances[c].mesh, start + k))
+        self.shadow_pass = ForwardPass(sg, self.color_format, depth_format, state=shadow_state(plain), draws=rigid)
+        if skinned_draws:
+            from engine.gpu.skinning import SkinnedDraw, SkinnedForwardPass
+
+            draws = [SkinnedDraw(self.skinned_meshes[j], mat, slot) for j, mat, slot in skinned_draws]
+            self.skinned_shadow_pass = SkinnedForwardPass(sg, draws, self.color_format, depth_format,
+                                                          state=shadow_state(plain),
+                                                          method=self.skinned_pass.method)
 
     def _build_graph(self, depth_format: str) -> RenderGraph:
         g = RenderGraph()
@@ -103,15 +139,24 @@ class SceneRenderer:
         if self.rt_views:
             self.scene_gpu.bind_render_targets(pc.texture)
         self.main_view.update(self.scene.camera, w / h)
-        self.main_pass.draw(pc.rpass, self.main_view)
-        if self.skinned_pass is not None:
-            self.skinned_pass.draw(pc.rpass, self.main_view)
+        for fpass in (self.main_pass, self.skinned_pass, self.receiver_pass, self.shadow_pass,
+                      self.skinned_shadow_pass):  # receivers mark the stencil, shadows use it
+            if fpass is not None:
+                fpass.draw(pc.rpass, self.main_view)
 
     def set_state(self, state) -> None:
-        """D3D9 render states for every forward pass of the frame (scene, characters, views)."""
+        """D3D9 render states for every forward pass of the frame (scene, characters, views); the
+        planar-shadow passes add their stencil, blend and depth states to it."""
         for fpass in [self.main_pass, self.skinned_pass, *(f for _, _, f in self.rt_views)]:
             if fpass is not None:
                 fpass.set_state(state)
+        if self.receiver_pass is not None:
+            from engine.shadows import receiver_state, shadow_state
+
+            self.receiver_pass.set_state(receiver_state(state))
+            for fpass in (self.shadow_pass, self.skinned_shadow_pass):
+                if fpass is not None:
+                    fpass.set_state(shadow_state(state))
 
     @property
     def timer(self):

@@ -60,6 +60,14 @@ class SceneGpu:
         self.scene = scene
         # layouts.OBJECT is just the world matrix: DrawList.worlds is uploaded as it is
         assert layouts.OBJECT.itemsize == 64
+        # after the instances' slots, one slot per planar-shadow caster (its flattened world)
+        n = len(scene.instances)
+        self.shadow_slots = []
+        for sh in scene.shadows:
+            self.shadow_slots.append(n)
+            n += len(sh.casters)
+        self.object_count = n
+        self._shadow_worlds = np.zeros((n - len(scene.instances), 4, 4), np.float32)
         self._build(ctx)
         ctx.on_rebuild(self)
 
@@ -75,7 +83,7 @@ class SceneGpu:
         rigid = {inst.mesh for i, inst in enumerate(scene.instances) if i not in skinned}
         self.meshes = [GpuMesh(device, m) if i in rigid else None for i, m in enumerate(scene.meshes)]
         self.object_buffer = device.create_buffer(
-            label="objects", size=max(1, len(scene.instances)) * layouts.OBJECT.itemsize,
+            label="objects", size=max(1, self.object_count) * layouts.OBJECT.itemsize,
             usage=wgpu.BufferUsage.STORAGE | wgpu.BufferUsage.COPY_DST)
         self.sampler = device.create_sampler(
             label="linear-repeat", address_mode_u="repeat", address_mode_v="repeat",
@@ -126,9 +134,18 @@ class SceneGpu:
             self.material_groups[index] = self._material_group(self.material_buffers[index], view, self.sampler)
 
     def upload_objects(self) -> None:
-        if self.scene.instances:
+        scene = self.scene
+        if scene.instances:
             # no copy when worlds is already contiguous float32 (DrawList keeps it so)
-            self.ctx.queue.write_buffer(self.object_buffer, 0, np.ascontiguousarray(self.scene.worlds, np.float32))
+            self.ctx.queue.write_buffer(self.object_buffer, 0, np.ascontiguousarray(scene.worlds, np.float32))
+        if scene.shadows:
+            from engine.shadows import shadow_worlds
+
+            n0 = len(scene.instances)
+            for sh, start in zip(scene.shadows, self.shadow_slots):
+                shadow_worlds(scene.worlds, sh, scene.light.direction,
+                              self._shadow_worlds[start - n0:start - n0 + len(sh.casters)])
+            self.ctx.queue.write_buffer(self.object_buffer, n0 * layouts.OBJECT.itemsize, self._shadow_worlds)
 
 
 class ViewUniforms:
@@ -173,7 +190,9 @@ class ForwardPass:
 
     def __init__(self, scene_gpu: SceneGpu, color_format: str, depth_format: str = DEPTH_FORMAT,
                  sample_count: int = 1, skip_render_target: str | None = None,
-                 state: RenderState | None = None, skip_instances=()):
+                 state: RenderState | None = None, skip_instances=(), draws=None):
+        """draws: (material, mesh, object slot) triples to draw instead of the scene's instances
+        (a planar shadow's flattened casters, say); skip_* filter the scene's instances."""
         self.sg = scene_gpu
         self.color_format, self.depth_format, self.sample_count = color_format, depth_format, sample_count
         self.features = tuple(scene_gpu.ctx.adapter.features)
@@ -181,19 +200,18 @@ class ForwardPass:
         self._params = None
         self.set_state(state or RenderState())
         scene = scene_gpu.scene
-        # a view rendered into `skip_render_target` must not draw what samples it (feedback)
-        # skinned instances are drawn by engine.gpu.skinning's pass instead
-        skip = set(skip_instances)
-        keep = [i for i, inst in enumerate(scene.instances) if i not in skip and (
-                skip_render_target is None or scene.materials[inst.material].render_target != skip_render_target)]
-        self.order = sorted(keep, key=lambda i: (scene.instances[i].material, scene.instances[i].mesh))
+        if draws is None:
+            # a view rendered into `skip_render_target` must not draw what samples it (feedback)
+            # skinned instances are drawn by engine.gpu.skinning's pass instead
+            skip = set(skip_instances)
+            draws = [(inst.material, inst.mesh, i) for i, inst in enumerate(scene.instances) if i not in skip and (
+                     skip_render_target is None or scene.materials[inst.material].render_target != skip_render_target)]
+        self.order = sorted(draws)
         # the draw loop as flat commands: (material to bind or -1, mesh to bind or -1, first_instance)
         cmds, mat, mesh = [], None, None
-        for i in self.order:
-            inst = scene.instances[i]
-            cmds.append((inst.material if inst.material != mat else -1,
-                         inst.mesh if inst.mesh != mesh else -1, i))
-            mat, mesh = inst.material, inst.mesh
+        for m, me, i in self.order:
+            cmds.append((m if m != mat else -1, me if me != mesh else -1, i))
+            mat, mesh = m, me
         self._cmds = cmds
         # per view: (material group ids, frame group, bundle); the draws of a static draw list
         # are recorded once, so a frame's encoding cost does not grow with the object count
@@ -245,7 +263,15 @@ class ForwardPass:
         return ctx.pipelines.render_pipeline(key, make)
 
     def draw(self, rpass, view: ViewUniforms) -> None:
-        """Replay this view's render bundle (recorded once; again only if a bind group changed)."""
+        """Replay this view's render bundle (recorded once; again only if a bind group changed).
+
+        With the stencil on, the draws go into the pass itself: wgpu-native 0.32 on lavapipe runs
+        a bundle's draws with stencil reference 0 whatever the pass set (tests/gpu/test_shadows.py
+        checks the shadow stencil), while a pipeline set in the pass gets the reference applied."""
+        if self.state.STENCILENABLE:
+            self._dynamic.apply(rpass)
+            self.encode(rpass, view)
+            return
         groups = tuple(id(g) for g in self.sg.material_groups)
         pipe = self.pipeline()
         cached = self._bundles.get(id(view))

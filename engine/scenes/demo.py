@@ -1,6 +1,7 @@
-"""The demo world (for now): a lit, textured, depth-tested yard of a few objects.
+"""The demo world (for now): a lit, textured, depth-tested yard of a few objects, the project's
+skinned character walking on the spot, and planar shadows of everything on the ground.
 
-Later issues grow it into the full world (mirror, shadows, terrain, water, characters).
+Later issues grow it into the full world (mirror, terrain, water, more characters).
 """
 from __future__ import annotations
 
@@ -33,6 +34,8 @@ def build() -> DrawList:
     light = Light(direction=(0.5, -1.0, 0.35), color=(1.0, 0.96, 0.9), ambient=(0.22, 0.24, 0.3))
     scene = DrawList.place(meshes, materials, instances, camera, light=light, clear_color=(0.35, 0.5, 0.75, 1.0))
     _add_character(scene)
+    # every object casts a planar shadow on the ground (instance 0), darkening it once
+    scene.add_planar_shadow((0.0, 1.0, 0.0, 0.0), receivers=[0], color=(0.02, 0.03, 0.08), opacity=0.55)
     return scene
 
 

@@ -1,0 +1,74 @@
+"""Planar shadows, D3D9 style: casters flattened onto a plane by D3DXMatrixShadow and drawn as
+one translucent dark layer over the receivers, darkening each pixel exactly once.
+
+The stencil does both jobs of the classic technique: receivers write 1 where they are seen
+(STENCILPASS REPLACE), and a shadow fragment blends only where the stencil is still 1 and then
+increments it (STENCILFUNC EQUAL, STENCILPASS INCRSAT). So a shadow never floats past the edge
+of its receiver, and where shadows overlap, or a flattened caster covers a pixel with several
+of its own triangles, the pixel is darkened once, not twice. No wgpu here: the renderer turns
+these states and matrices into passes (engine/render.py).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from engine import d3dx
+from engine.renderstate import RenderState
+
+STENCIL_RECEIVER = 1  # what receivers write; a shadowed pixel becomes 2
+# The flattened caster lies in the receiver's plane: pull it towards the eye so it wins the depth
+# test against the receiver (D3D9 DEPTHBIAS is in depth units, slope scale for grazing views)
+DEPTH_BIAS, SLOPE_BIAS = -0.0002, -1.0
+
+
+@dataclass(frozen=True)
+class PlanarShadow:
+    """Shadows of `casters` on the world-space plane (a, b, c, d), seen on `receivers`.
+
+    material: index of the DrawList material the shadow is drawn with (unlit; its diffuse rgb is
+    the shadow colour and alpha the opacity). Built by DrawList.add_planar_shadow.
+    """
+
+    plane: tuple[float, float, float, float]
+    receivers: tuple[int, ...]
+    casters: tuple[int, ...]
+    material: int
+
+
+def light_vector(direction) -> np.ndarray:
+    """D3DXMatrixShadow's L for a directional light: towards the light, w = 0."""
+    d = -np.asarray(direction, np.float64)
+    return np.array([*(d / np.linalg.norm(d)), 0.0])
+
+
+def shadow_worlds(worlds: np.ndarray, shadow: PlanarShadow, direction, out: np.ndarray) -> np.ndarray:
+    """out[k] = worlds[casters[k]] x Shadow(L, plane), for every caster at once.
+
+    A light on the far side of the plane (P.L <= 0) lights none of it: D3DXMatrixShadow would put
+    every vertex at w < 0, so the matrices are zero instead and nothing is drawn."""
+    light = light_vector(direction)
+    if float(np.dot(d3dx.plane_normalize(shadow.plane), light)) <= 0.0:
+        out[...] = 0.0
+        return out
+    s = d3dx.shadow(light, shadow.plane).astype(np.float32)
+    np.matmul(worlds[list(shadow.casters)], s, out=out)
+    return out
+
+
+def receiver_state(base: RenderState) -> RenderState:
+    """`base` (fog, clip planes ...) plus: mark the receiver's visible pixels in the stencil."""
+    return base.set(STENCILENABLE=True, STENCILFUNC="ALWAYS", STENCILPASS="REPLACE",
+                    STENCILREF=STENCIL_RECEIVER)
+
+
+def shadow_state(base: RenderState) -> RenderState:
+    """`base` (fog and clip planes reach the shadow too) plus: blend over marked pixels once, no
+    depth write, both faces, biased depth. The scene's alpha test is not the shadow's: its alpha
+    is its opacity."""
+    return base.set(ZWRITEENABLE=False, ALPHATESTENABLE=False, ALPHABLENDENABLE=True, SRCBLEND="SRCALPHA",
+                    DESTBLEND="INVSRCALPHA",
+                    CULLMODE="NONE", STENCILENABLE=True, STENCILFUNC="EQUAL", STENCILREF=STENCIL_RECEIVER,
+                    STENCILPASS="INCRSAT", STENCILFAIL="KEEP", STENCILZFAIL="KEEP",
+                    DEPTHBIAS=DEPTH_BIAS, SLOPESCALEDEPTHBIAS=SLOPE_BIAS)
