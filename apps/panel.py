@@ -31,6 +31,7 @@ class ViewerControls:
     fog_color: tuple[float, float, float] = (0.70, 0.75, 0.80)  # sRGB, as D3DCOLOR bytes are
     clip: bool = False
     clip_height: float = 1.0  # the plane y = h; what is above is clipped
+    shadow_opacity: float | None = None  # the planar shadows' opacity; None: the scene has none
     changed: bool = field(default=False, compare=False)
 
     def render_state(self) -> RenderState:
@@ -159,6 +160,9 @@ class ViewerPanel:
         _, c.clip = imgui.checkbox("clip above y =", c.clip)
         self._item("clip")
         _, c.clip_height = imgui.slider_float("height", c.clip_height, 0.0, 3.0)
+        if c.shadow_opacity is not None:
+            imgui.separator_text("planar shadows")
+            _, c.shadow_opacity = imgui.slider_float("opacity", c.shadow_opacity, 0.0, 1.0)
         c.changed = c.changed or c != before  # kept until the viewer applies it
         pos, size = imgui.get_window_pos(), imgui.get_window_size()
         self.rect = (pos.x, pos.y, pos.x + size.x, pos.y + size.y)

@@ -20,6 +20,16 @@ def scene_facts(ctx, scene) -> dict[str, str]:
             "skinned": f"{len(scene.skins)} ({scene.skin_method})" if scene.skins else "none"}
 
 
+def set_shadow_opacity(renderer, opacity: float) -> None:
+    """The planar shadows' materials take the new alpha (a uniform write each, no new object)."""
+    from dataclasses import replace
+
+    scene = renderer.scene
+    for sh in scene.shadows:
+        mat = scene.materials[sh.material]
+        renderer.scene_gpu.set_material(sh.material, replace(mat, diffuse=(*mat.diffuse[:3], opacity)))
+
+
 def run(args: argparse.Namespace) -> int:
     from xframe_apps.capture import parse_size
 
@@ -42,6 +52,8 @@ def run(args: argparse.Namespace) -> int:
         from xframe_apps.panel import ViewerPanel
 
         panel = ViewerPanel(ctx, win.format, facts=scene_facts(ctx, scene))
+        if scene.shadows:
+            panel.controls.shadow_opacity = scene.materials[scene.shadows[0].material].diffuse[3]
     renderer = SceneRenderer(ctx, scene, win.format, overlay=panel.draw if panel else None)
     glfw = win.glfw
     last, t = time.perf_counter(), 0.0
@@ -53,6 +65,8 @@ def run(args: argparse.Namespace) -> int:
                 c = panel.controls
                 if c.changed:
                     renderer.set_state(c.render_state())
+                    if c.shadow_opacity is not None:
+                        set_shadow_opacity(renderer, c.shadow_opacity)
                     c.changed = False
                 if not c.paused:
                     t += dt * c.speed

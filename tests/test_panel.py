@@ -108,3 +108,25 @@ def test_capture_panel_refuses_state_and_draws_the_panel(gpu, tmp_path, capsys):
     img = read_png(out).astype(int)
     # imgui's dark window background at the panel's top left, the sky colour to its right
     assert np.median(img[40:60, 20:40, :3]) < 80 and img[20, 380, 2] > 180
+
+
+def test_shadow_opacity_reaches_the_shadow_materials(gpu):
+    from xframe_apps.viewer import set_shadow_opacity
+
+    from engine.render import SceneRenderer
+    from engine.scenes import demo
+    from engine.targets.offscreen import OffscreenTarget
+
+    target = OffscreenTarget(gpu, 160, 90)
+    scene = demo.build()
+    r = SceneRenderer(gpu, scene, target.format)
+    r.render(target.output, 160, 90)
+    shadowed = target.read()
+    set_shadow_opacity(r, 0.0)
+    assert scene.materials[scene.shadows[0].material].diffuse[3] == 0.0
+    r.render(target.output, 160, 90)
+    bare = target.read()
+    scene.shadows.clear()  # the same frame without shadow passes at all
+    plain = SceneRenderer(gpu, scene, target.format)
+    plain.render(target.output, 160, 90)
+    assert np.array_equal(bare, target.read()) and not np.array_equal(bare, shadowed)
