@@ -114,17 +114,16 @@ def run(args: argparse.Namespace) -> int:
 
     panel = None
 
-    def make_panel(ctx, color_format, scene):
+    def overlay(ctx, color_format, scene):
         nonlocal panel
-        from xframe_apps.panel import ViewerPanel
-        from xframe_apps.viewer import scene_facts
+        from xframe_apps.viewer import make_panel
 
-        panel = ViewerPanel(ctx, color_format, facts=scene_facts(ctx, scene))
+        panel = make_panel(ctx, color_format, scene)
         return panel.draw
 
     cap = Capturer(get_context(), CaptureSpec(args.scene, width, height, set_name=args.set_name,
                                               skinning=args.skinning),
-                   overlay_factory=make_panel if args.panel else None)
+                   overlay_factory=overlay if args.panel else None)
     if panel is not None:
         import time
 

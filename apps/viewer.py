@@ -20,6 +20,16 @@ def scene_facts(ctx, scene) -> dict[str, str]:
             "skinned": f"{len(scene.skins)} ({scene.skin_method})" if scene.skins else "none"}
 
 
+def make_panel(ctx, color_format: str, scene):
+    """The viewer's panel for `scene` (also `xframe capture --panel`'s)."""
+    from xframe_apps.panel import ViewerPanel
+
+    panel = ViewerPanel(ctx, color_format, facts=scene_facts(ctx, scene))
+    if scene.shadows:
+        panel.controls.shadow_opacity = scene.materials[scene.shadows[0].material].diffuse[3]
+    return panel
+
+
 def set_shadow_opacity(renderer, opacity: float) -> None:
     """The planar shadows' materials take the new alpha (a uniform write each, no new object)."""
     from dataclasses import replace
@@ -49,11 +59,7 @@ def run(args: argparse.Namespace) -> int:
     win = WindowTarget(ctx, f"xframe - {args.scene}", width, height)
     panel = None
     if not args.no_panel:
-        from xframe_apps.panel import ViewerPanel
-
-        panel = ViewerPanel(ctx, win.format, facts=scene_facts(ctx, scene))
-        if scene.shadows:
-            panel.controls.shadow_opacity = scene.materials[scene.shadows[0].material].diffuse[3]
+        panel = make_panel(ctx, win.format, scene)
     renderer = SceneRenderer(ctx, scene, win.format, overlay=panel.draw if panel else None)
     glfw = win.glfw
     last, t = time.perf_counter(), 0.0
