@@ -140,6 +140,7 @@ class DrawList:
     skin_method: str = "vertex-shader"  # software | vertex-shader | compute (engine.gpu.skinning)
     state: dict = field(default_factory=dict)  # the scene module's own bookkeeping for animate()
     shadows: list = field(default_factory=list)  # engine.shadows.PlanarShadow, main view only
+    mirrors: list = field(default_factory=list)  # engine.mirrors.PlanarMirror (one at most, for now)
 
     def append(self, other: DrawList, placement: np.ndarray) -> tuple[int, int]:
         """Add `other`'s meshes, materials, instances (placed by `placement`) and skins.
@@ -183,6 +184,26 @@ class DrawList:
         shadow = PlanarShadow(plane, receivers, casters, len(self.materials) - 1)
         self.shadows.append(shadow)
         return shadow
+
+    def add_mirror(self, instance: int):
+        """Make instance `instance` (a flat mesh, its normals facing the reflected side) a stencil
+        mirror of the main view (engine.mirrors). Its material tints the reflection: alpha is how
+        much of the material covers it. The plane is taken from the instance as placed now, the
+        backdrop (what it shows where it reflects nothing) from the clear colour now."""
+        from engine.mirrors import PlanarMirror, surface_plane
+
+        if self.mirrors:
+            raise ValueError("mirror: one mirror per scene for now")
+        if not 0 <= instance < len(self.instances):
+            raise ValueError(f"mirror: instance {instance} is not one of 0..{len(self.instances) - 1}")
+        if any(b.instance == instance for b in self.skins):
+            raise ValueError(f"mirror: instance {instance} is skinned; a mirror must be rigid and flat")
+        mesh = self.meshes[self.instances[instance].mesh]
+        plane = surface_plane(mesh.positions, mesh.normals, self.worlds[instance])
+        self.materials.append(Material("mirror-backdrop", diffuse=tuple(self.clear_color), lit=False))
+        mirror = PlanarMirror(instance, plane, len(self.materials) - 1)
+        self.mirrors.append(mirror)
+        return mirror
 
     def instance_bounds(self) -> np.ndarray:
         """(N, 2, 3) world-space axis-aligned boxes (min, max) of the instances as placed now.

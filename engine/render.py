@@ -3,10 +3,12 @@
 Graph per frame: a compute pass that pre-skins the characters (COMPUTE skinning only), one pass
 per RenderView (a second camera into its own texture: a monitor), then the main forward pass
 into the imported output, sampling those textures (with the planar shadows of engine.shadows
-drawn at its end), and an optional overlay pass over it.
+drawn at its end), a mirror pass (engine.mirrors) when the scene has a mirror, and an optional
+overlay pass over it.
 """
 from __future__ import annotations
 
+from engine import renderstate
 from engine.drawlist import DrawList
 from engine.gpu.executor import GpuTexture, GraphRunner
 from engine.graph import BufferDesc, RenderGraph, Size, TextureDesc
@@ -16,34 +18,49 @@ from engine.renderstate import RenderState
 RT_FORMAT = "rgba8unorm-srgb"
 
 
+def _same(state: RenderState) -> RenderState:
+    return state
+
+
 class SceneRenderer:
     """overlay: optional callable(rpass, width, height) drawn over the finished frame in a last
-    pass that loads the output (the viewer's imgui panel)."""
+    pass that loads the output (the viewer's imgui panel).
+
+    The main view is a list of layers, (pass, state function): the scene, the skinned
+    characters, the planar shadows' receivers and shadows, the mirror's stencil mask; each pass
+    runs under its function of the frame's render state (set_state). A mirror repeats the scene's
+    layers through engine.mirrors.in_mirror in a pass of its own.
+    """
 
     def __init__(self, ctx, scene: DrawList, color_format: str, depth_format: str = DEPTH_FORMAT,
                  overlay=None):
         self.ctx = ctx
         self.scene = scene
         self.overlay = overlay
-        self.color_format = color_format
+        self.color_format, self.depth_format = color_format, depth_format
         self.scene_gpu = SceneGpu(ctx, scene)
         skinned = {b.instance for b in scene.skins}
         receivers = {i for sh in scene.shadows for i in sh.receivers}
+        if skinned & receivers:
+            raise ValueError(f"planar shadow: skinned instances {sorted(skinned & receivers)} cannot be receivers")
+        mirrors = {m.instance for m in scene.mirrors}
+        if scene.skins:
+            self._make_crowds()
         self.main_view = ViewUniforms(self.scene_gpu, "main")
-        self.main_pass = ForwardPass(self.scene_gpu, color_format, depth_format, skip_instances=skinned | receivers)
-        self.skinned_pass = self._skinned_pass(depth_format) if scene.skins else None
-        self.receiver_pass = self.shadow_pass = self.skinned_shadow_pass = None
-        if scene.shadows:
-            self._shadow_passes(depth_format, skinned, receivers)
+        self.layers, roles = self._scene_layers(_same, skip=skinned | receivers | mirrors)
+        self.main_pass, self.skinned_pass = roles["scene"], roles.get("skinned")
+        self.mirror_layers = []
+        if scene.mirrors:
+            self._mirror_layers(skinned | receivers | mirrors)
         self.rt_views = [(v, ViewUniforms(self.scene_gpu, v.name),
                           ForwardPass(self.scene_gpu, RT_FORMAT, depth_format, skip_render_target=v.name,
-                                      skip_instances=skinned))
+                                      skip_instances=skinned | mirrors))
                          for v in scene.views]
         self.graph = self._build_graph(depth_format)
         self.runner = GraphRunner(ctx, self.graph)
 
-    def _skinned_pass(self, depth_format: str):
-        from engine.gpu.skinning import SkinMethod, SkinnedCrowdGpu, SkinnedDraw, SkinnedForwardPass
+    def _make_crowds(self) -> None:
+        from engine.gpu.skinning import SkinnedCrowdGpu
 
         scene = self.scene
         # characters of one mesh and skin form one crowd: shared vertex, influence and index
@@ -60,40 +77,70 @@ class SceneRenderer:
             self.crowds.append((crowd, members))
             for k, ch in zip(members, crowd.characters):
                 self.skinned_meshes[k] = ch
-        draws = [SkinnedDraw(m, scene.instances[b.instance].material, b.instance)
-                 for m, b in zip(self.skinned_meshes, scene.skins)]
-        return SkinnedForwardPass(self.scene_gpu, draws, self.color_format, depth_format,
-                                  method=SkinMethod(scene.skin_method))
 
-    def _shadow_passes(self, depth_format: str, skinned: set, receivers: set) -> None:
-        """Planar shadows (engine.shadows) in the main view: receivers mark the stencil, then the
-        flattened casters blend once over marked pixels. A skinned caster's shadow draws the same
-        skinned vertices as the character (COMPUTE skins it once for both)."""
+    def _scene_layers(self, wrap, skip: set) -> tuple[list, dict]:
+        """The scene's passes, each under wrap(its own state function): rigid instances, skinned
+        characters, then planar shadows (receivers mark the stencil, flattened casters blend once
+        over marked pixels; a skinned caster's shadow draws the same skinned vertices).
+        Returns (layers, {role: pass})."""
         from engine.shadows import receiver_state, shadow_state
 
-        scene, sg = self.scene, self.scene_gpu
+        scene, sg, cf, df = self.scene, self.scene_gpu, self.color_format, self.depth_format
         plain = RenderState()
-        if skinned & receivers:
-            raise ValueError(f"planar shadow: skinned instances {sorted(skinned & receivers)} cannot be receivers")
-        self.receiver_pass = ForwardPass(sg, self.color_format, depth_format, state=receiver_state(plain),
-                                         draws=[(scene.instances[i].material, scene.instances[i].mesh, i)
-                                                for i in sorted(receivers)])
-        rigid, skinned_draws = [], []
-        by_instance = {b.instance: k for k, b in enumerate(scene.skins)}
-        for sh, start in zip(scene.shadows, sg.shadow_slots):
-            for k, c in enumerate(sh.casters):
-                if c in skinned:
-                    skinned_draws.append((by_instance[c], sh.material, start + k))
-                else:
-                    rigid.append((sh.material, scene.instances[c].mesh, start + k))
-        self.shadow_pass = ForwardPass(sg, self.color_format, depth_format, state=shadow_state(plain), draws=rigid)
-        if skinned_draws:
-            from engine.gpu.skinning import SkinnedDraw, SkinnedForwardPass
+        layers, roles = [], {}
 
-            draws = [SkinnedDraw(self.skinned_meshes[j], mat, slot) for j, mat, slot in skinned_draws]
-            self.skinned_shadow_pass = SkinnedForwardPass(sg, draws, self.color_format, depth_format,
-                                                          state=shadow_state(plain),
-                                                          method=self.skinned_pass.method)
+        def add(role, make, fn):
+            state_fn = (lambda st, _f=fn: wrap(_f(st)))
+            roles[role] = make(state_fn(plain))
+            layers.append((roles[role], state_fn))
+
+        add("scene", lambda st: ForwardPass(sg, cf, df, state=st, skip_instances=skip), _same)
+        if scene.skins:
+            from engine.gpu.skinning import SkinMethod, SkinnedDraw, SkinnedForwardPass
+
+            method = SkinMethod(scene.skin_method)
+            draws = [SkinnedDraw(m, scene.instances[b.instance].material, b.instance)
+                     for m, b in zip(self.skinned_meshes, scene.skins)]
+            add("skinned", lambda st: SkinnedForwardPass(sg, draws, cf, df, state=st, method=method), _same)
+        if scene.shadows:
+            receivers = sorted({i for sh in scene.shadows for i in sh.receivers})
+            add("receivers", lambda st: ForwardPass(sg, cf, df, state=st, draws=[
+                (scene.instances[i].material, scene.instances[i].mesh, i) for i in receivers]), receiver_state)
+            skinned = {b.instance: k for k, b in enumerate(scene.skins)}
+            rigid, flat_skinned = [], []
+            for sh, start in zip(scene.shadows, sg.shadow_slots):
+                for k, c in enumerate(sh.casters):
+                    if c in skinned:
+                        flat_skinned.append((skinned[c], sh.material, start + k))
+                    else:
+                        rigid.append((sh.material, scene.instances[c].mesh, start + k))
+            add("shadows", lambda st: ForwardPass(sg, cf, df, state=st, draws=rigid), shadow_state)
+            if flat_skinned:
+                from engine.gpu.skinning import SkinMethod, SkinnedDraw, SkinnedForwardPass
+
+                draws = [SkinnedDraw(self.skinned_meshes[j], mat, slot) for j, mat, slot in flat_skinned]
+                add("skinned-shadows", lambda st: SkinnedForwardPass(sg, draws, cf, df, state=st,
+                                                                     method=SkinMethod(scene.skin_method)), shadow_state)
+        return layers, roles
+
+    def _mirror_layers(self, skip: set) -> None:
+        """The mirror (engine.mirrors): its stencil mask ends the main view; the reflected scene
+        and the tinted surface make a pass of their own."""
+        from engine import mirrors
+
+        (mirror,) = self.scene.mirrors
+        sg, inst = self.scene_gpu, self.scene.instances[mirror.instance]
+        surface = [(inst.material, inst.mesh, mirror.instance)]
+        self.reflection = mirrors.reflection(mirror)
+        self.mirror_view = ViewUniforms(sg, "mirror")
+        self.layers.append((ForwardPass(sg, self.color_format, self.depth_format, draws=surface,
+                                        state=mirrors.mask_state(RenderState())), mirrors.mask_state))
+        backdrop = ForwardPass(sg, self.color_format, self.depth_format, draws=[(mirror.backdrop, inst.mesh, mirror.instance)],
+                               state=mirrors.backdrop_state(RenderState()))
+        reflected, _ = self._scene_layers(lambda st: mirrors.in_mirror(st, mirror), skip)
+        self.mirror_layers = [(backdrop, mirrors.backdrop_state), *reflected,
+                              (ForwardPass(sg, self.color_format, self.depth_format, draws=surface,
+                                           state=mirrors.surface_state(RenderState())), mirrors.surface_state)]
 
     def _build_graph(self, depth_format: str) -> RenderGraph:
         g = RenderGraph()
@@ -121,6 +168,13 @@ class SceneRenderer:
             p.write_color("output", clear=self.scene.clear_color)
             p.write_depth("depth", TextureDesc(depth_format), clear=1.0, stencil_clear=0)
             p.set_execute(self._main_pass)
+        if self.mirror_layers:
+            with g.add_pass("mirror") as p:
+                if computes:
+                    p.read_storage("skinned-vertices")
+                p.write_color("output")  # loads the frame
+                p.write_depth("depth", clear=1.0)  # a fresh depth buffer; the stencil is kept
+                p.set_execute(self._mirror_pass)
         if self.overlay is not None:
             with g.add_pass("overlay") as p:
                 p.write_color("output")  # no clear: loads the frame and draws over it
@@ -139,24 +193,28 @@ class SceneRenderer:
         if self.rt_views:
             self.scene_gpu.bind_render_targets(pc.texture)
         self.main_view.update(self.scene.camera, w / h)
-        for fpass in (self.main_pass, self.skinned_pass, self.receiver_pass, self.shadow_pass,
-                      self.skinned_shadow_pass):  # receivers mark the stencil, shadows use it
-            if fpass is not None:
-                fpass.draw(pc.rpass, self.main_view)
+        for fpass, _ in self.layers:
+            fpass.draw(pc.rpass, self.main_view)
+
+    def _mirror_pass(self, pc) -> None:
+        w, h = pc.extent
+        self.mirror_view.update(self.scene.camera, w / h, reflect=self.reflection)
+        (backdrop, _), *reflected, (surface, _) = self.mirror_layers
+        backdrop.draw(pc.rpass, self.main_view)  # the glass as seen directly
+        for fpass, _ in reflected:
+            fpass.draw(pc.rpass, self.mirror_view)
+        surface.draw(pc.rpass, self.main_view)
 
     def set_state(self, state) -> None:
         """D3D9 render states for every forward pass of the frame (scene, characters, views); the
-        planar-shadow passes add their stencil, blend and depth states to it."""
-        for fpass in [self.main_pass, self.skinned_pass, *(f for _, _, f in self.rt_views)]:
-            if fpass is not None:
-                fpass.set_state(state)
-        if self.receiver_pass is not None:
-            from engine.shadows import receiver_state, shadow_state
-
-            self.receiver_pass.set_state(receiver_state(state))
-            for fpass in (self.shadow_pass, self.skinned_shadow_pass):
-                if fpass is not None:
-                    fpass.set_state(shadow_state(state))
+        planar-shadow and mirror passes add their stencil, blend and depth states to it."""
+        passes = [*self.layers, *self.mirror_layers, *((f, _same) for _, _, f in self.rt_views)]
+        states = [fn(state) for _, fn in passes]  # all or nothing: a refused state changes no pass
+        for (fpass, _), st in zip(passes, states):
+            renderstate.validate(st, fpass.color_format, fpass.depth_format, fpass.sample_count,
+                                 features=fpass.features)
+        for (fpass, _), st in zip(passes, states):
+            fpass.set_state(st)
 
     @property
     def timer(self):

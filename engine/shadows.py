@@ -58,8 +58,12 @@ def shadow_worlds(worlds: np.ndarray, shadow: PlanarShadow, direction, out: np.n
 
 
 def receiver_state(base: RenderState) -> RenderState:
-    """`base` (fog, clip planes ...) plus: mark the receiver's visible pixels in the stencil."""
-    return base.set(STENCILENABLE=True, STENCILFUNC="ALWAYS", STENCILPASS="REPLACE",
+    """`base` (fog, clip planes ...) plus: mark the receiver's visible pixels in the stencil.
+
+    Receivers are drawn after the casters with ZFUNC LESS: where a caster stands on the ground,
+    the two meet at equal depth along the contact line, and there the caster keeps its pixels
+    (and the stencil stays clear) instead of losing every other one to the ground."""
+    return base.set(ZFUNC="LESS", STENCILENABLE=True, STENCILFUNC="ALWAYS", STENCILPASS="REPLACE",
                     STENCILREF=STENCIL_RECEIVER)
 
 

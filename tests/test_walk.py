@@ -128,8 +128,9 @@ def test_demo_scene_area_is_its_ground_less_its_objects():
     scene = demo.build()
     area = WalkArea.of_scene(scene, eye_height=1.7)
     assert area.ground == (-6.0, -6.0, 6.0, 6.0)
-    # crate, ball, two pillars and the character; the ground grid is not an obstacle
-    assert len(area.obstacles) == 5
+    # crate, ball, two pillars, the character, the mirror's glass and three sides of its frame
+    # (the top beam is above the eye); the ground grid is not an obstacle
+    assert len(area.obstacles) == 9
     crate = scene.instance_bounds()[1]
     np.testing.assert_allclose(area.obstacles[0], [crate[0, 0], crate[0, 2], crate[1, 0], crate[1, 2]])
 
@@ -185,7 +186,7 @@ def test_walk_imports_no_wgpu():
     import subprocess
     import sys
 
-    code = ("import sys, engine.walk, engine.shadows, engine.scenes.demo\n"
+    code = ("import sys, engine.walk, engine.shadows, engine.mirrors, engine.scenes.demo\n"
             "assert 'wgpu' not in sys.modules, sorted(m for m in sys.modules if 'wgpu' in m)\n")
     subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
 

@@ -170,13 +170,19 @@ class ViewUniforms:
             {"binding": layouts.BINDING_OBJECTS, "resource": {"buffer": sg.object_buffer}},
         ])
 
-    def update(self, camera: Camera, aspect: float) -> None:
+    def update(self, camera: Camera, aspect: float, reflect: np.ndarray | None = None) -> None:
+        """reflect: a D3DXMatrixReflect applied before the view (a mirror's view of the world);
+        the eye used for specular light is reflected with it."""
         light = self.scene_gpu.scene.light
         view = camera.view()
+        eye = np.asarray(camera.eye, np.float64)
+        if reflect is not None:
+            view = d3dx.multiply(reflect, view)
+            eye = d3dx.transform_coord(eye, reflect)
         f = self._frame
         f["view_proj"] = d3dx.multiply(view, camera.projection(aspect))
         f["view"] = view
-        f["camera_pos"] = (*camera.eye, 1.0)
+        f["camera_pos"] = (*eye, 1.0)
         d = np.asarray(light.direction, np.float32)
         f["light_dir"] = (*(d / np.linalg.norm(d)), 0.0)
         f["light_color"] = (*light.color, 1.0)

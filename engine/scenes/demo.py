@@ -1,18 +1,20 @@
 """The demo world (for now): a lit, textured, depth-tested yard of a few objects, the project's
-skinned character walking on the spot, and planar shadows of everything on the ground.
+skinned character walking on the spot, a stencil mirror at the back, and planar shadows of
+everything on the ground.
 
-Later issues grow it into the full world (mirror, terrain, water, more characters).
+Later issues grow it into the full world (terrain, water, particles, more characters).
 """
 from __future__ import annotations
 
 import numpy as np
 
 from engine import d3dx
-from engine.drawlist import Camera, DrawList, Light, Material
+from engine.drawlist import Camera, DrawList, Instance, Light, Material
 from engine.scenes import primitives, textures
 
 
-def build() -> DrawList:
+def build(mirror: bool = True) -> DrawList:
+    """The demo world; mirror=False leaves the mirror (and its frame) out."""
     meshes = [primitives.grid("ground", size=12.0, tiles=6), primitives.box("crate"),
               primitives.sphere("ball", radius=0.6), primitives.box("pillar", size=(0.5, 2.5, 0.5))]
     checker = textures.checker("ground-checker", size=64, cells=2)
@@ -34,9 +36,35 @@ def build() -> DrawList:
     light = Light(direction=(0.5, -1.0, 0.35), color=(1.0, 0.96, 0.9), ambient=(0.22, 0.24, 0.3))
     scene = DrawList.place(meshes, materials, instances, camera, light=light, clear_color=(0.35, 0.5, 0.75, 1.0))
     _add_character(scene)
-    # every object casts a planar shadow on the ground (instance 0), darkening it once
-    scene.add_planar_shadow((0.0, 1.0, 0.0, 0.0), receivers=[0], color=(0.02, 0.03, 0.08), opacity=0.55)
+    glass = _add_mirror(scene) if mirror else None
+    # every object but the glass casts a planar shadow on the ground (instance 0), darkening it once
+    casters = [i for i in range(1, len(scene.instances)) if i != glass]
+    scene.add_planar_shadow((0.0, 1.0, 0.0, 0.0), receivers=[0], casters=casters, color=(0.02, 0.03, 0.08),
+                            opacity=0.55)
     return scene
+
+
+MIRROR_PLACE = d3dx.multiply(d3dx.scaling(5.0, 2.6, 1.0), d3dx.translation(-0.5, 1.3, 4.6))
+
+
+def _add_mirror(scene: DrawList) -> int:
+    """A stencil mirror in a wooden frame at the back of the yard, facing the camera; returns
+    the glass's instance."""
+    glass = primitives.quad("mirror", size=1.0, normal=(0.0, 0.0, -1.0))
+    frame = [primitives.box("mirror-frame", (5.3, 0.15, 0.12)), primitives.box("mirror-post", (0.15, 2.9, 0.12))]
+    k = len(scene.meshes)
+    scene.meshes += [glass, *frame]
+    m = len(scene.materials)
+    scene.materials += [Material("mirror", diffuse=(0.75, 0.82, 0.9, 0.18), specular=(0.9, 0.9, 0.9), power=60.0),
+                        Material("mirror-frame", diffuse=(0.35, 0.25, 0.18, 1.0), specular=(0.2, 0.2, 0.2), power=8.0)]
+    parts = [(k, m, MIRROR_PLACE),
+             (k + 1, m + 1, d3dx.translation(-0.5, 2.675, 4.6)), (k + 1, m + 1, d3dx.translation(-0.5, 0.075, 4.6)),
+             (k + 2, m + 1, d3dx.translation(-3.075, 1.3, 4.6)), (k + 2, m + 1, d3dx.translation(2.075, 1.3, 4.6))]
+    first = len(scene.instances)
+    scene.instances += [Instance(mesh, mat) for mesh, mat, _ in parts]
+    scene.worlds = np.concatenate([scene.worlds, np.array([w for _, _, w in parts], np.float32)])
+    scene.add_mirror(first)
+    return first
 
 
 def _add_character(scene: DrawList) -> None:

@@ -14,7 +14,8 @@ W, H = 160, 90
 
 def render(gpu, state=None):
     tgt = OffscreenTarget(gpu, W, H)
-    r = SceneRenderer(gpu, demo.build(), tgt.format)
+    # without the mirror: its translucent glass is not what these states are about
+    r = SceneRenderer(gpu, demo.build(mirror=False), tgt.format)
     if state is not None:
         r.set_state(state)
     r.render(tgt.output, W, H)
