@@ -141,6 +141,7 @@ class DrawList:
     state: dict = field(default_factory=dict)  # the scene module's own bookkeeping for animate()
     shadows: list = field(default_factory=list)  # engine.shadows.PlanarShadow, main view only
     mirrors: list = field(default_factory=list)  # engine.mirrors.PlanarMirror (one at most, for now)
+    sky: object = None  # engine.sky.Sky: a skybox behind everything (None: the clear colour)
 
     def append(self, other: DrawList, placement: np.ndarray) -> tuple[int, int]:
         """Add `other`'s meshes, materials, instances (placed by `placement`) and skins.

@@ -106,6 +106,11 @@ class SceneRenderer:
             receivers = sorted({i for sh in scene.shadows for i in sh.receivers})
             add("receivers", lambda st: ForwardPass(sg, cf, df, state=st, draws=[
                 (scene.instances[i].material, scene.instances[i].mesh, i) for i in receivers]), receiver_state)
+        if scene.sky is not None:  # after the opaque geometry: drawn only where nothing is
+            from engine.passes.sky import SkyPass, sky_state
+
+            add("sky", lambda st: SkyPass(sg, scene.sky, cf, df, state=st), sky_state)
+        if scene.shadows:
             skinned = {b.instance: k for k, b in enumerate(scene.skins)}
             rigid, flat_skinned = [], []
             for sh, start in zip(scene.shadows, sg.shadow_slots):
@@ -135,12 +140,17 @@ class SceneRenderer:
         self.mirror_view = ViewUniforms(sg, "mirror")
         self.layers.append((ForwardPass(sg, self.color_format, self.depth_format, draws=surface,
                                         state=mirrors.mask_state(RenderState())), mirrors.mask_state))
-        backdrop = ForwardPass(sg, self.color_format, self.depth_format, draws=[(mirror.backdrop, inst.mesh, mirror.instance)],
-                               state=mirrors.backdrop_state(RenderState()))
+        # where the mirror reflects no geometry it shows the reflected sky, or without a sky the
+        # backdrop (the clear colour): never what stands behind the glass
+        backdrop = None if self.scene.sky is not None else ForwardPass(
+            sg, self.color_format, self.depth_format, draws=[(mirror.backdrop, inst.mesh, mirror.instance)],
+            state=mirrors.backdrop_state(RenderState()))
         reflected, _ = self._scene_layers(lambda st: mirrors.in_mirror(st, mirror), skip)
-        self.mirror_layers = [(backdrop, mirrors.backdrop_state), *reflected,
-                              (ForwardPass(sg, self.color_format, self.depth_format, draws=surface,
-                                           state=mirrors.surface_state(RenderState())), mirrors.surface_state)]
+        surface_pass = ForwardPass(sg, self.color_format, self.depth_format, draws=surface,
+                                   state=mirrors.surface_state(RenderState()))
+        self.mirror_layers = [*([(backdrop, mirrors.backdrop_state)] if backdrop else []), *reflected,
+                              (surface_pass, mirrors.surface_state)]
+        self._mirror_backdrop, self._mirror_surface = backdrop, surface_pass
 
     def _build_graph(self, depth_format: str) -> RenderGraph:
         g = RenderGraph()
@@ -199,11 +209,10 @@ class SceneRenderer:
     def _mirror_pass(self, pc) -> None:
         w, h = pc.extent
         self.mirror_view.update(self.scene.camera, w / h, reflect=self.reflection)
-        (backdrop, _), *reflected, (surface, _) = self.mirror_layers
-        backdrop.draw(pc.rpass, self.main_view)  # the glass as seen directly
-        for fpass, _ in reflected:
-            fpass.draw(pc.rpass, self.mirror_view)
-        surface.draw(pc.rpass, self.main_view)
+        for fpass, _ in self.mirror_layers:
+            # the glass (backdrop, surface) is seen directly, the rest through the reflection
+            glass = fpass is self._mirror_backdrop or fpass is self._mirror_surface
+            fpass.draw(pc.rpass, self.main_view if glass else self.mirror_view)
 
     def set_state(self, state) -> None:
         """D3D9 render states for every forward pass of the frame (scene, characters, views); the

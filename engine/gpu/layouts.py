@@ -16,6 +16,7 @@ FRAME = np.dtype([
     ("light_dir", f4, 4),  # xyz: direction the light travels
     ("light_color", f4, 4),
     ("ambient", f4, 4),
+    ("sky_ray", f4, (4, 4)),  # clip (x, y, 1, 1) -> world direction: inverse of view rotation x proj
 ])
 
 OBJECT = np.dtype([

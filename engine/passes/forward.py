@@ -180,9 +180,13 @@ class ViewUniforms:
             view = d3dx.multiply(reflect, view)
             eye = d3dx.transform_coord(eye, reflect)
         f = self._frame
-        f["view_proj"] = d3dx.multiply(view, camera.projection(aspect))
+        proj = camera.projection(aspect)
+        f["view_proj"] = d3dx.multiply(view, proj)
         f["view"] = view
         f["camera_pos"] = (*eye, 1.0)
+        rot = np.array(view, np.float64)
+        rot[3, :3] = 0.0  # the sky is seen from wherever the eye is: rotation only
+        f["sky_ray"] = np.linalg.inv(rot @ np.asarray(proj, np.float64))
         d = np.asarray(light.direction, np.float32)
         f["light_dir"] = (*(d / np.linalg.norm(d)), 0.0)
         f["light_color"] = (*light.color, 1.0)

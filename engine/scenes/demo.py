@@ -1,6 +1,6 @@
 """The demo world (for now): a lit, textured, depth-tested yard of a few objects, the project's
-skinned character walking on the spot, a stencil mirror at the back, and planar shadows of
-everything on the ground.
+skinned character walking on the spot, a stencil mirror at the back, planar shadows of
+everything on the ground, and a skybox with the sun where the light comes from.
 
 Later issues grow it into the full world (terrain, water, particles, more characters).
 """
@@ -9,12 +9,14 @@ from __future__ import annotations
 import numpy as np
 
 from engine import d3dx
+from engine import sky as skies
 from engine.drawlist import Camera, DrawList, Instance, Light, Material
 from engine.scenes import primitives, textures
 
 
-def build(mirror: bool = True) -> DrawList:
-    """The demo world; mirror=False leaves the mirror (and its frame) out."""
+def build(mirror: bool = True, sky: bool = True) -> DrawList:
+    """The demo world; mirror=False leaves the mirror (and its frame) out, sky=False the skybox
+    (the clear colour shows instead)."""
     meshes = [primitives.grid("ground", size=12.0, tiles=6), primitives.box("crate"),
               primitives.sphere("ball", radius=0.6), primitives.box("pillar", size=(0.5, 2.5, 0.5))]
     checker = textures.checker("ground-checker", size=64, cells=2)
@@ -35,6 +37,8 @@ def build(mirror: bool = True) -> DrawList:
     camera = Camera(eye=(3.5, 3.0, -5.5), at=(0.0, 0.6, 0.5), fovy=np.pi / 4, znear=0.1, zfar=50.0)
     light = Light(direction=(0.5, -1.0, 0.35), color=(1.0, 0.96, 0.9), ambient=(0.22, 0.24, 0.3))
     scene = DrawList.place(meshes, materials, instances, camera, light=light, clear_color=(0.35, 0.5, 0.75, 1.0))
+    if sky:
+        scene.sky = skies.gradient_sky("demo-sky", sun_direction=light.direction)
     _add_character(scene)
     glass = _add_mirror(scene) if mirror else None
     # every object but the glass casts a planar shadow on the ground (instance 0), darkening it once

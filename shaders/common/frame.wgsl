@@ -7,6 +7,7 @@ struct Frame {
   light_dir: vec4f,
   light_color: vec4f,
   ambient: vec4f,
+  sky_ray: mat4x4f,
 };
 
 struct Object {

@@ -24,9 +24,11 @@ def project(point):
     return int((x + 1) / 2 * W), int((1 - y) / 2 * H)
 
 
-def test_sky_is_the_clear_colour_in_srgb(image):
-    sky = np.round(linear_to_srgb(np.array(demo.build().clear_color[:3])) * 255)
-    assert np.abs(image[2, :, :3].astype(int) - sky).max() <= 1
+def test_sky_is_the_skybox_not_the_clear_colour(image):
+    clear = np.round(linear_to_srgb(np.array(demo.build().clear_color[:3])) * 255)
+    top = image[2, :, :3].astype(int)
+    assert np.abs(top - clear).max(axis=1).min() > 5  # tests/gpu/test_sky.py checks the sky itself
+    assert np.all(top[:, 2] > top[:, 0] + 20)  # and it is blue
 
 
 def test_ground_is_textured_and_lit(image):

@@ -1,0 +1,78 @@
+"""Skybox: a cube map drawn behind everything, seen from the eye's position whatever it is.
+
+Faces are in WebGPU's (Vulkan's, D3D's) cube order +X, -X, +Y, -Y, +Z, -Z, each texel addressed
+as the API addresses it: for a direction r with major axis m, face coordinates
+(sc, tc) / |r_m| in [-1, 1] map to columns and rows (row 0 at the top):
+  +X: sc = -z, tc = -y    -X: sc = +z, tc = -y    +Y: sc = +x, tc = +z
+  -Y: sc = +x, tc = -z    +Z: sc = +x, tc = -y    -Z: sc = -x, tc = -y
+The procedural sky here is made once at load time (vectorised over texels). No wgpu.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+FACES = ("+x", "-x", "+y", "-y", "+z", "-z")
+
+
+@dataclass
+class Sky:
+    """(6, N, N, 4) uint8 sRGB faces in FACES order."""
+
+    name: str
+    faces: np.ndarray
+
+    def __post_init__(self):
+        self.faces = np.ascontiguousarray(self.faces, np.uint8)
+        f = self.faces
+        if f.ndim != 4 or f.shape[0] != 6 or f.shape[1] != f.shape[2] or f.shape[3] != 4:
+            raise ValueError(f"sky {self.name!r}: faces must be (6, N, N, 4) uint8, got {f.shape}")
+
+
+def face_directions(n: int) -> np.ndarray:
+    """(6, n, n, 3) unit directions through every texel centre of every face."""
+    c = (np.arange(n) + 0.5) / n * 2.0 - 1.0
+    sc, tc = np.meshgrid(c, c)  # sc along columns, tc down the rows
+    one = np.ones_like(sc)
+    dirs = np.stack([
+        np.stack([one, -tc, -sc], -1), np.stack([-one, -tc, sc], -1),
+        np.stack([sc, one, tc], -1), np.stack([sc, -one, -tc], -1),
+        np.stack([sc, -tc, one], -1), np.stack([-sc, -tc, -one], -1),
+    ])
+    return dirs / np.linalg.norm(dirs, axis=-1, keepdims=True)
+
+
+def _to_srgb8(linear: np.ndarray) -> np.ndarray:
+    c = np.clip(linear, 0.0, 1.0)
+    s = np.where(c <= 0.0031308, c * 12.92, 1.055 * np.power(c, 1 / 2.4) - 0.055)
+    return (s * 255 + 0.5).astype(np.uint8)
+
+
+def gradient_sky(name: str = "sky", size: int = 256, zenith=(0.10, 0.25, 0.60), horizon=(0.55, 0.68, 0.85),
+                 ground=(0.36, 0.38, 0.40), sun_direction=(0.5, -1.0, 0.35), sun_color=(1.0, 0.92, 0.75)) -> Sky:
+    """A clear day: zenith to horizon gradient, a darker ground below the horizon, and a sun with
+    a glow where the light comes from (sun_direction is where the light travels). Linear colours."""
+    d = face_directions(size)
+    up = d[..., 1:2]
+    t = np.clip(up, 0.0, 1.0) ** 0.6
+    sky = np.asarray(horizon) * (1 - t) + np.asarray(zenith) * t
+    below = np.clip(-up * 8.0, 0.0, 1.0)  # a short fade under the horizon
+    rgb = sky * (1 - below) + np.asarray(ground) * below
+    to_sun = -np.asarray(sun_direction, np.float64)
+    to_sun /= np.linalg.norm(to_sun)
+    cos = np.clip(np.sum(d * to_sun, axis=-1, keepdims=True), -1.0, 1.0)
+    inner, outer = np.cos(np.radians(1.6)), np.cos(np.radians(2.4))
+    disc = np.clip((cos - outer) / (inner - outer), 0.0, 1.0)  # a soft edge, not texel steps
+    glow = 0.35 * np.clip(cos, 0.0, 1.0) ** 24 + disc
+    rgb = rgb + np.asarray(sun_color) * glow * (up > -0.02)
+    faces = np.concatenate([_to_srgb8(rgb), np.full(rgb.shape[:-1] + (1,), 255, np.uint8)], axis=-1)
+    return Sky(name, faces)
+
+
+def solid_sky(colors, size: int = 4, name: str = "solid-sky") -> Sky:
+    """One sRGB colour per face (FACES order): for tests of the face layout."""
+    faces = np.empty((6, size, size, 4), np.uint8)
+    for k, c in enumerate(colors):
+        faces[k] = (*c, 255) if len(c) == 3 else c
+    return Sky(name, faces)
