@@ -29,6 +29,13 @@ def _normalize3(v: np.ndarray) -> np.ndarray:
     return v / np.where(n > 0.0, n, 1.0)
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    # np.cross is general (and ~20 us a call); a camera's frame needs two of these
+    return np.stack([a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1],
+                     a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
+                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]], axis=-1)
+
+
 def _eye(batch: tuple[int, ...]) -> np.ndarray:
     return np.broadcast_to(np.eye(4), batch + (4, 4)).copy()
 
@@ -157,8 +164,8 @@ def ortho_lh(w: float, h: float, zn: float, zf: float) -> np.ndarray:
 def look_at_lh(eye, at, up) -> np.ndarray:
     eye = _f64(eye)
     zaxis = _normalize3(_f64(at) - eye)
-    xaxis = _normalize3(np.cross(_f64(up), zaxis))
-    yaxis = np.cross(zaxis, xaxis)
+    xaxis = _normalize3(_cross(_f64(up), zaxis))
+    yaxis = _cross(zaxis, xaxis)
     m = np.eye(4)
     # The basis goes in the columns so that v·M gives view-space coordinates.
     m[:3, 0], m[:3, 1], m[:3, 2] = xaxis, yaxis, zaxis
