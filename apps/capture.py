@@ -76,6 +76,8 @@ def add_parser(sub) -> None:
                    help="print per-pass CPU and GPU times of the last frame (a first frame includes "
                         "pipeline creation)")
     p.add_argument("--plan", help="also write the compiled render-graph plan (.dot or .mmd)")
+    p.add_argument("--msaa", type=int, default=1, choices=[1, 4],
+                   help="multisample the main view with 4 samples, resolved into the output (default 1)")
     p.add_argument("--panel", action="store_true",
                    help="draw the viewer's imgui panel over the frame (as `xframe view` shows it)")
     p.add_argument("--walk", metavar="KEYS:SECONDS,...",
@@ -122,7 +124,7 @@ def run(args: argparse.Namespace) -> int:
         return panel.draw
 
     cap = Capturer(get_context(), CaptureSpec(args.scene, width, height, set_name=args.set_name,
-                                              skinning=args.skinning),
+                                              skinning=args.skinning, msaa=args.msaa),
                    overlay_factory=overlay if args.panel else None)
     if panel is not None:
         import time

@@ -11,6 +11,7 @@ def add_parser(sub) -> None:
     p.add_argument("--size", default="1280x720", help="initial window size WIDTHxHEIGHT")
     p.add_argument("--frames", type=int, default=0, help="quit after N frames (0: run until closed)")
     p.add_argument("--no-panel", action="store_true", help="without the imgui panel")
+    p.add_argument("--msaa", type=int, default=1, choices=[1, 4], help="4: multisampled main view (default 1)")
     p.set_defaults(run=run)
 
 
@@ -60,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
     panel = None
     if not args.no_panel:
         panel = make_panel(ctx, win.format, scene)
-    renderer = SceneRenderer(ctx, scene, win.format, overlay=panel.draw if panel else None)
+    renderer = SceneRenderer(ctx, scene, win.format, overlay=panel.draw if panel else None, samples=args.msaa)
     glfw = win.glfw
     last, t = time.perf_counter(), 0.0
     try:

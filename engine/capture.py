@@ -18,6 +18,7 @@ class CaptureSpec:
     color_space: str = "srgb"
     set_name: str | None = None
     skinning: str = "vertex-shader"
+    msaa: int = 1  # samples of the main view (1 or 4)
 
 
 def load_scene(name: str, set_name: str | None = None, skinning: str = "vertex-shader"):
@@ -52,7 +53,7 @@ class Capturer:
         self.scene, self._animate = load_scene(spec.scene, spec.set_name, spec.skinning)
         self.target = OffscreenTarget(ctx, spec.width, spec.height, spec.color_space)
         overlay = overlay_factory(ctx, self.target.format, self.scene) if overlay_factory else None
-        self.renderer = SceneRenderer(ctx, self.scene, self.target.format, overlay=overlay)
+        self.renderer = SceneRenderer(ctx, self.scene, self.target.format, overlay=overlay, samples=spec.msaa)
 
     def frame(self, t: float) -> np.ndarray:
         self._animate(self.scene, t)

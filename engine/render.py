@@ -16,6 +16,8 @@ from engine.passes.forward import DEPTH_FORMAT, ForwardPass, SceneGpu, ViewUnifo
 from engine.renderstate import RenderState
 
 RT_FORMAT = "rgba8unorm-srgb"
+MSAA_SAMPLES = (1, 4)
+MSAA_COLOR = "scene-msaa"  # the multisampled colour the main view draws into, resolved into the output
 
 
 def _same(state: RenderState) -> RenderState:
@@ -24,7 +26,8 @@ def _same(state: RenderState) -> RenderState:
 
 class SceneRenderer:
     """overlay: optional callable(rpass, width, height) drawn over the finished frame in a last
-    pass that loads the output (the viewer's imgui panel).
+    pass that loads the output (the viewer's imgui panel). samples: 4 draws the main view
+    multisampled (colour, depth and stencil per sample) and resolves it into the output.
 
     The main view is a list of layers, (pass, state function): the scene, the skinned
     characters, the planar shadows' receivers and shadows, the mirror's stencil mask; each pass
@@ -33,10 +36,13 @@ class SceneRenderer:
     """
 
     def __init__(self, ctx, scene: DrawList, color_format: str, depth_format: str = DEPTH_FORMAT,
-                 overlay=None):
+                 overlay=None, samples: int = 1):
+        if samples not in MSAA_SAMPLES:
+            raise ValueError(f"samples {samples}: one of {MSAA_SAMPLES} (what WebGPU guarantees)")
         self.ctx = ctx
         self.scene = scene
         self.overlay = overlay
+        self.samples = samples
         self.color_format, self.depth_format = color_format, depth_format
         self.scene_gpu = SceneGpu(ctx, scene)
         skinned = {b.instance for b in scene.skins}
@@ -85,7 +91,7 @@ class SceneRenderer:
         Returns (layers, {role: pass})."""
         from engine.shadows import receiver_state, shadow_state
 
-        scene, sg, cf, df = self.scene, self.scene_gpu, self.color_format, self.depth_format
+        scene, sg, cf, df, n = self.scene, self.scene_gpu, self.color_format, self.depth_format, self.samples
         plain = RenderState()
         layers, roles = [], {}
 
@@ -94,22 +100,22 @@ class SceneRenderer:
             roles[role] = make(state_fn(plain))
             layers.append((roles[role], state_fn))
 
-        add("scene", lambda st: ForwardPass(sg, cf, df, state=st, skip_instances=skip), _same)
+        add("scene", lambda st: ForwardPass(sg, cf, df, n, state=st, skip_instances=skip), _same)
         if scene.skins:
             from engine.gpu.skinning import SkinMethod, SkinnedDraw, SkinnedForwardPass
 
             method = SkinMethod(scene.skin_method)
             draws = [SkinnedDraw(m, scene.instances[b.instance].material, b.instance)
                      for m, b in zip(self.skinned_meshes, scene.skins)]
-            add("skinned", lambda st: SkinnedForwardPass(sg, draws, cf, df, state=st, method=method), _same)
+            add("skinned", lambda st: SkinnedForwardPass(sg, draws, cf, df, n, state=st, method=method), _same)
         if scene.shadows:
             receivers = sorted({i for sh in scene.shadows for i in sh.receivers})
-            add("receivers", lambda st: ForwardPass(sg, cf, df, state=st, draws=[
+            add("receivers", lambda st: ForwardPass(sg, cf, df, n, state=st, draws=[
                 (scene.instances[i].material, scene.instances[i].mesh, i) for i in receivers]), receiver_state)
         if scene.sky is not None:  # after the opaque geometry: drawn only where nothing is
             from engine.passes.sky import SkyPass, sky_state
 
-            add("sky", lambda st: SkyPass(sg, scene.sky, cf, df, state=st), sky_state)
+            add("sky", lambda st: SkyPass(sg, scene.sky, cf, df, n, state=st), sky_state)
         if scene.shadows:
             skinned = {b.instance: k for k, b in enumerate(scene.skins)}
             rigid, flat_skinned = [], []
@@ -119,12 +125,12 @@ class SceneRenderer:
                         flat_skinned.append((skinned[c], sh.material, start + k))
                     else:
                         rigid.append((sh.material, scene.instances[c].mesh, start + k))
-            add("shadows", lambda st: ForwardPass(sg, cf, df, state=st, draws=rigid), shadow_state)
+            add("shadows", lambda st: ForwardPass(sg, cf, df, n, state=st, draws=rigid), shadow_state)
             if flat_skinned:
                 from engine.gpu.skinning import SkinMethod, SkinnedDraw, SkinnedForwardPass
 
                 draws = [SkinnedDraw(self.skinned_meshes[j], mat, slot) for j, mat, slot in flat_skinned]
-                add("skinned-shadows", lambda st: SkinnedForwardPass(sg, draws, cf, df, state=st,
+                add("skinned-shadows", lambda st: SkinnedForwardPass(sg, draws, cf, df, n, state=st,
                                                                      method=SkinMethod(scene.skin_method)), shadow_state)
         return layers, roles
 
@@ -138,16 +144,16 @@ class SceneRenderer:
         surface = [(inst.material, inst.mesh, mirror.instance)]
         self.reflection = mirrors.reflection(mirror)
         self.mirror_view = ViewUniforms(sg, "mirror")
-        self.layers.append((ForwardPass(sg, self.color_format, self.depth_format, draws=surface,
-                                        state=mirrors.mask_state(RenderState())), mirrors.mask_state))
+        cf, df, n = self.color_format, self.depth_format, self.samples
+        self.layers.append((ForwardPass(sg, cf, df, n, draws=surface, state=mirrors.mask_state(RenderState())),
+                            mirrors.mask_state))
         # where the mirror reflects no geometry it shows the reflected sky, or without a sky the
         # backdrop (the clear colour): never what stands behind the glass
         backdrop = None if self.scene.sky is not None else ForwardPass(
-            sg, self.color_format, self.depth_format, draws=[(mirror.backdrop, inst.mesh, mirror.instance)],
+            sg, cf, df, n, draws=[(mirror.backdrop, inst.mesh, mirror.instance)],
             state=mirrors.backdrop_state(RenderState()))
         reflected, _ = self._scene_layers(lambda st: mirrors.in_mirror(st, mirror), skip)
-        surface_pass = ForwardPass(sg, self.color_format, self.depth_format, draws=surface,
-                                   state=mirrors.surface_state(RenderState()))
+        surface_pass = ForwardPass(sg, cf, df, n, draws=surface, state=mirrors.surface_state(RenderState()))
         self.mirror_layers = [*([(backdrop, mirrors.backdrop_state)] if backdrop else []), *reflected,
                               (surface_pass, mirrors.surface_state)]
         self._mirror_backdrop, self._mirror_surface = backdrop, surface_pass
@@ -170,20 +176,27 @@ class SceneRenderer:
                 p.write_color(view.name, TextureDesc(RT_FORMAT, size), clear=view.clear_color)
                 p.write_depth(f"{view.name}-depth", TextureDesc(depth_format, size), clear=1.0, stencil_clear=0)
                 p.set_execute(self._view_pass(view, uniforms, fpass))
+        msaa = self.samples > 1
+        color = MSAA_COLOR if msaa else "output"
         with g.add_pass("forward") as p:
             for view, _, _ in self.rt_views:
                 p.sample(view.name)
             if computes:
                 p.read_storage("skinned-vertices")
-            p.write_color("output", clear=self.scene.clear_color)
-            p.write_depth("depth", TextureDesc(depth_format), clear=1.0, stencil_clear=0)
+            p.write_color(color, TextureDesc(self.color_format, sample_count=self.samples) if msaa else None,
+                          clear=self.scene.clear_color)
+            p.write_depth("depth", TextureDesc(depth_format, sample_count=self.samples), clear=1.0, stencil_clear=0)
+            if msaa and not self.mirror_layers:
+                p.resolve(color, "output")
             p.set_execute(self._main_pass)
         if self.mirror_layers:
             with g.add_pass("mirror") as p:
                 if computes:
                     p.read_storage("skinned-vertices")
-                p.write_color("output")  # loads the frame
+                p.write_color(color)  # loads the frame
                 p.write_depth("depth", clear=1.0)  # a fresh depth buffer; the stencil is kept
+                if msaa:
+                    p.resolve(color, "output")
                 p.set_execute(self._mirror_pass)
         if self.overlay is not None:
             with g.add_pass("overlay") as p:
