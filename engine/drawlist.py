@@ -142,6 +142,8 @@ class DrawList:
     shadows: list = field(default_factory=list)  # engine.shadows.PlanarShadow, main view only
     mirrors: list = field(default_factory=list)  # engine.mirrors.PlanarMirror (one at most, for now)
     sky: object = None  # engine.sky.Sky: a skybox behind everything (None: the clear colour)
+    billboards: set = field(default_factory=set)  # instances drawn as cylindrical billboards
+    billboard_alpha_ref: int = 128  # their ALPHAREF (one billboard pass: one reference)
 
     def append(self, other: DrawList, placement: np.ndarray) -> tuple[int, int]:
         """Add `other`'s meshes, materials, instances (placed by `placement`) and skins.
@@ -176,8 +178,12 @@ class DrawList:
             raise ValueError(f"planar shadow: opacity {opacity} is not in [0, 1]")
         n = len(self.instances)
         receivers = tuple(int(i) for i in receivers)
-        casters = tuple(i for i in range(n) if i not in receivers) if casters is None else tuple(int(i) for i in casters)
+        casters = (tuple(i for i in range(n) if i not in receivers and i not in self.billboards)
+                   if casters is None else tuple(int(i) for i in casters))
         bad = [i for i in (*receivers, *casters) if not 0 <= i < n]
+        if self.billboards & set(casters):
+            raise ValueError(f"planar shadow: billboards {sorted(self.billboards & set(casters))} cannot cast "
+                             "(their quads turn to the eye, not to the light)")
         if not receivers or bad:
             raise ValueError(f"planar shadow: receivers {receivers} and casters {casters} must be "
                              f"instances 0..{n - 1}, with at least one receiver")
@@ -185,6 +191,35 @@ class DrawList:
         shadow = PlanarShadow(plane, receivers, casters, len(self.materials) - 1)
         self.shadows.append(shadow)
         return shadow
+
+    def add_billboards(self, name: str, texture: Texture, bases, sizes, alpha_ref: int = 128,
+                       lit: bool = True) -> range:
+        """Camera-facing sprites (trees, grass): one quad per base point (x, y, z) and size
+        (width, height), turning about world y to face the eye, alpha-tested at `alpha_ref`
+        (0..255, shared by all billboards: they are one pass) against the texture's alpha.
+        Returns the new instances. Billboards cast no planar shadow."""
+        bases = np.asarray(bases, np.float32).reshape(-1, 3)
+        sizes = np.asarray(sizes, np.float32).reshape(-1, 2)
+        if len(bases) != len(sizes) or not len(bases):
+            raise ValueError(f"billboards {name!r}: {len(bases)} base points and {len(sizes)} sizes")
+        if np.any(sizes <= 0):
+            raise ValueError(f"billboards {name!r}: sizes must be positive")
+        if not 0 <= alpha_ref <= 255:
+            raise ValueError(f"billboards {name!r}: alpha_ref {alpha_ref} is not in 0..255")
+        quad = MeshData(f"{name}-quad", [(-0.5, 0, 0), (0.5, 0, 0), (0.5, 1, 0), (-0.5, 1, 0)], [(0, 0, -1)] * 4,
+                        [(0, 1), (1, 1), (1, 0), (0, 0)], [0, 2, 1, 0, 3, 2])
+        self.meshes.append(quad)
+        self.materials.append(Material(name, texture=texture, lit=lit))
+        mesh, mat = len(self.meshes) - 1, len(self.materials) - 1
+        worlds = np.zeros((len(bases), 4, 4), np.float32)
+        worlds[:, 0, 0], worlds[:, 1, 1], worlds[:, 2, 2], worlds[:, 3, 3] = sizes[:, 0], sizes[:, 1], 1.0, 1.0
+        worlds[:, 3, :3] = bases
+        first = len(self.instances)
+        self.instances += [Instance(mesh, mat)] * len(bases)
+        self.worlds = np.ascontiguousarray(np.concatenate([self.worlds, worlds]))
+        self.billboards.update(range(first, first + len(bases)))
+        self.billboard_alpha_ref = int(alpha_ref)
+        return range(first, first + len(bases))
 
     def add_mirror(self, instance: int):
         """Make instance `instance` (a flat mesh, its normals facing the reflected side) a stencil

@@ -50,17 +50,18 @@ class SceneRenderer:
         if skinned & receivers:
             raise ValueError(f"planar shadow: skinned instances {sorted(skinned & receivers)} cannot be receivers")
         mirrors = {m.instance for m in scene.mirrors}
+        billboards = set(scene.billboards)
         if scene.skins:
             self._make_crowds()
         self.main_view = ViewUniforms(self.scene_gpu, "main")
-        self.layers, roles = self._scene_layers(_same, skip=skinned | receivers | mirrors)
+        self.layers, roles = self._scene_layers(_same, skip=skinned | receivers | mirrors | billboards)
         self.main_pass, self.skinned_pass = roles["scene"], roles.get("skinned")
         self.mirror_layers = []
         if scene.mirrors:
-            self._mirror_layers(skinned | receivers | mirrors)
+            self._mirror_layers(skinned | receivers | mirrors | billboards)
         self.rt_views = [(v, ViewUniforms(self.scene_gpu, v.name),
                           ForwardPass(self.scene_gpu, RT_FORMAT, depth_format, skip_render_target=v.name,
-                                      skip_instances=skinned | mirrors))
+                                      skip_instances=skinned | mirrors | billboards))
                          for v in scene.views]
         self.graph = self._build_graph(depth_format)
         self.runner = GraphRunner(ctx, self.graph)
@@ -108,6 +109,15 @@ class SceneRenderer:
             draws = [SkinnedDraw(m, scene.instances[b.instance].material, b.instance)
                      for m, b in zip(self.skinned_meshes, scene.skins)]
             add("skinned", lambda st: SkinnedForwardPass(sg, draws, cf, df, n, state=st, method=method), _same)
+        if scene.billboards:
+            ref = scene.billboard_alpha_ref
+
+            def billboard_state(st, _ref=ref):
+                return st.set(ALPHATESTENABLE=True, ALPHAFUNC="GREATEREQUAL", ALPHAREF=_ref, CULLMODE="NONE")
+
+            sprites = [(scene.instances[i].material, scene.instances[i].mesh, i) for i in sorted(scene.billboards)]
+            add("billboards", lambda st: ForwardPass(sg, cf, df, n, state=st, draws=sprites, variant="BILLBOARD"),
+                billboard_state)
         if scene.shadows:
             receivers = sorted({i for sh in scene.shadows for i in sh.receivers})
             add("receivers", lambda st: ForwardPass(sg, cf, df, n, state=st, draws=[

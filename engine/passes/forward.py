@@ -200,9 +200,11 @@ class ForwardPass:
 
     def __init__(self, scene_gpu: SceneGpu, color_format: str, depth_format: str = DEPTH_FORMAT,
                  sample_count: int = 1, skip_render_target: str | None = None,
-                 state: RenderState | None = None, skip_instances=(), draws=None):
+                 state: RenderState | None = None, skip_instances=(), draws=None, variant: str | None = None):
         """draws: (material, mesh, object slot) triples to draw instead of the scene's instances
-        (a planar shadow's flattened casters, say); skip_* filter the scene's instances."""
+        (a planar shadow's flattened casters, say); skip_* filter the scene's instances.
+        variant: a forward.wgsl define for the whole pass ("BILLBOARD")."""
+        self.variant = variant
         self.sg = scene_gpu
         self.color_format, self.depth_format, self.sample_count = color_format, depth_format, sample_count
         self.features = tuple(scene_gpu.ctx.adapter.features)
@@ -252,12 +254,12 @@ class ForwardPass:
 
     def pipeline(self):
         args = (self.state, self.color_format, self.depth_format, self.sample_count)
-        key = ("forward", renderstate.pipeline_key(*args, features=self.features))
+        key = ("forward", self.variant, renderstate.pipeline_key(*args, features=self.features))
         ctx = self.sg.ctx
 
         def make(device):
             parts = renderstate.pipeline_descriptor_parts(*args, features=self.features)
-            defines = forward_defines(self.state)
+            defines = forward_defines(self.state) | ({self.variant: 1} if self.variant else {})
             module = ctx.shaders.get("passes/forward.wgsl", defines)
             render_layout = ctx.pipelines.bind_group_layout("render-params", RENDER_ENTRIES)
             return device.create_render_pipeline(

@@ -1,6 +1,7 @@
 """The demo world (for now): a lit, textured, depth-tested yard of a few objects, the project's
-skinned character walking on the spot, a stencil mirror at the back, planar shadows of
-everything on the ground, and a skybox with the sun where the light comes from.
+skinned character walking on the spot, a stencil mirror at the back, alpha-tested billboard
+trees around, planar shadows of everything on the ground, and a skybox with the sun where the
+light comes from.
 
 Later issues grow it into the full world (terrain, water, particles, more characters).
 """
@@ -14,9 +15,9 @@ from engine.drawlist import Camera, DrawList, Instance, Light, Material
 from engine.scenes import primitives, textures
 
 
-def build(mirror: bool = True, sky: bool = True) -> DrawList:
+def build(mirror: bool = True, sky: bool = True, trees: bool = True) -> DrawList:
     """The demo world; mirror=False leaves the mirror (and its frame) out, sky=False the skybox
-    (the clear colour shows instead)."""
+    (the clear colour shows instead), trees=False the billboard trees."""
     meshes = [primitives.grid("ground", size=12.0, tiles=6), primitives.box("crate"),
               primitives.sphere("ball", radius=0.6), primitives.box("pillar", size=(0.5, 2.5, 0.5))]
     checker = textures.checker("ground-checker", size=64, cells=2)
@@ -41,8 +42,13 @@ def build(mirror: bool = True, sky: bool = True) -> DrawList:
         scene.sky = skies.gradient_sky("demo-sky", sun_direction=light.direction)
     _add_character(scene)
     glass = _add_mirror(scene) if mirror else None
+    if trees:
+        bases = [(-5.3, 0.0, z) for z in (-4.5, -2.5, -0.5, 1.5, 3.5)] + [(4.6, 0.0, 3.8), (5.2, 0.0, 1.0),
+                                                                          (3.6, 0.0, 5.4)]
+        sizes = [(2.2, 3.0), (2.0, 2.7), (2.4, 3.2), (2.1, 2.9), (2.3, 3.1), (2.0, 2.8), (2.2, 3.0), (2.5, 3.3)]
+        scene.add_billboards("trees", textures.tree("tree"), bases, sizes)
     # every object but the glass casts a planar shadow on the ground (instance 0), darkening it once
-    casters = [i for i in range(1, len(scene.instances)) if i != glass]
+    casters = [i for i in range(1, len(scene.instances)) if i != glass and i not in scene.billboards]
     scene.add_planar_shadow((0.0, 1.0, 0.0, 0.0), receivers=[0], casters=casters, color=(0.02, 0.03, 0.08),
                             opacity=0.55)
     return scene

@@ -27,3 +27,27 @@ def bricks(name: str = "bricks", size: int = 64, rows: int = 8) -> Texture:
     px = np.where(mortar[..., None], grey, brick)
     alpha = np.full((size, size, 1), 255, np.uint8)
     return Texture(name, np.concatenate([px, alpha], axis=2))
+
+
+def tree(name: str = "tree", size: int = 128, seed: int = 3) -> Texture:
+    """A tree sprite for billboards: a trunk and a canopy of overlapping leaf blobs, alpha 0
+    outside (for the alpha test), a little darker at the canopy's lower side."""
+    rng = np.random.default_rng(seed)
+    y, x = np.mgrid[0:size, 0:size] / size  # y down, as texture rows
+    trunk = (np.abs(x - 0.5) < 0.05 + 0.03 * (y - 0.6)) & (y > 0.55)
+    canopy = np.zeros((size, size), bool)
+    shade = np.zeros((size, size))
+    # blobs stay clear of the texture's border: a repeat sampler would bleed them across the quad edge
+    cxs, cys = np.clip(0.5 + rng.normal(0, 0.12, 14), 0.3, 0.7), np.clip(0.38 + rng.normal(0, 0.1, 14), 0.22, 0.55)
+    for cx, cy, r in zip(cxs, cys, rng.uniform(0.12, 0.18, 14)):
+        blob = (x - cx) ** 2 + (y - cy) ** 2 < r * r
+        canopy |= blob
+        shade = np.maximum(shade, blob * (1.0 - (y - cy + r) / (2 * r) * 0.5))
+    speckle = 0.75 + 0.35 * rng.random((size, size))  # leaves, not a flat fill
+    leaf = np.stack([30 + 35 * shade, 75 + 70 * shade, 30 + 25 * shade], -1) * speckle[..., None]
+    bark = np.array([95, 70, 45])
+    # transparent texels take the leaves' mean colour: filtering at the cut-out edge then blends
+    # towards leaves, not towards black (no dark halo around an alpha-tested sprite)
+    rgb = np.where(canopy[..., None], leaf, np.where(trunk[..., None], bark, leaf[canopy].mean(axis=0)))
+    alpha = np.where(canopy | trunk, 255, 0)
+    return Texture(name, np.concatenate([rgb, alpha[..., None]], axis=2).astype(np.uint8))

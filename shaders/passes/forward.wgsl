@@ -33,13 +33,28 @@ fn vs_main(@location(0) pos: vec3f, @location(1) normal: vec3f, @location(2) uv:
   let wp = o.world * vec4f(s.position, 1.0);
   let n = s.normal;
 #else
+#ifdef BILLBOARD
+  // a cylindrical billboard (engine.drawlist.DrawList.add_billboards): the world holds the
+  // base point (translation) and width, height (row lengths); the quad turns about world y to
+  // face the eye: its right is the view's right, flattened. D3D columns of the view matrix
+  // are the WGSL rows: view-space x in world coordinates is (view[0].x, view[1].x, view[2].x).
+  let right = normalize(vec3f(frame.view[0].x, 0.0, frame.view[2].x) + vec3f(1e-6, 0.0, 0.0));
+  let size = vec2f(length(o.world[0].xyz), length(o.world[1].xyz));
+  let wp = vec4f(o.world[3].xyz + right * pos.x * size.x + vec3f(0.0, pos.y * size.y, 0.0), 1.0);
+  let n = vec3f(0.0, 1.0, 0.0);  // lit like the ground it stands on, from any side
+#else
   let wp = o.world * vec4f(pos, 1.0);
   let n = normal;
+#endif
 #endif
   var out: VsOut;
   out.clip = frame.view_proj * wp;
   out.world_pos = wp.xyz;
+#ifdef BILLBOARD
+  out.normal = n;
+#else
   out.normal = normal_matrix(o.world) * n;
+#endif
   out.uv = uv;
   return out;
 }

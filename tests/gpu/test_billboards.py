@@ -1,0 +1,105 @@
+"""Billboards (DrawList.add_billboards, forward.wgsl's BILLBOARD variant): alpha-tested cut-outs
+that turn about world y to face the eye, hide nothing with their transparent part."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from engine import d3dx
+from engine.drawlist import Camera, DrawList, Light, Material, Texture
+from engine.scenes import primitives
+
+W, H = 120, 90
+RED = (230, 40, 40)
+
+
+def disc_texture(n: int = 32) -> Texture:
+    """An opaque red disc; the transparent texels are red too, so filtering adds no fringe."""
+    y, x = (np.mgrid[0:n, 0:n] + 0.5) / n - 0.5
+    px = np.zeros((n, n, 4), np.uint8)
+    px[..., :3] = RED
+    px[..., 3] = np.where(x * x + y * y < 0.2, 255, 0)
+    return Texture("disc", px)
+
+
+def scene(yaw: float = 0.0, box: bool = False) -> DrawList:
+    """A 2 x 2 billboard standing at the origin, seen from 5 units away at `yaw` about it; a
+    green box behind it when `box`."""
+    eye = (5 * math.sin(yaw), 1.0, -5 * math.cos(yaw))
+    meshes = [primitives.box("box", (0.6, 0.6, 0.6))]
+    s = DrawList.place(meshes, [Material("green", diffuse=(0.1, 0.8, 0.2, 1.0), lit=False)],
+                       [(0, 0, d3dx.translation(0.0, 1.7, 0.0) if box else d3dx.translation(0, -50, 0))],
+                       Camera(eye=eye, at=(0.0, 1.0, 0.0), fovy=0.8), light=Light(),
+                       clear_color=(0.0, 0.0, 0.0, 1.0))
+    if box:  # behind the billboard as seen from yaw 0
+        s.worlds[0] = d3dx.translation(1.0, 2.0, 1.5)
+    s.add_billboards("discs", disc_texture(), [(0.0, 0.0, 0.0)], [(2.0, 2.0)], lit=False)
+    return s
+
+
+def render(ctx, s) -> np.ndarray:
+    from engine.render import SceneRenderer
+    from engine.targets.offscreen import OffscreenTarget
+
+    target = OffscreenTarget(ctx, W, H, "linear")
+    SceneRenderer(ctx, s, target.format).render(target.output, W, H)
+    return target.read()[..., :3].astype(int)
+
+
+def red_mask(img) -> np.ndarray:
+    return (img[..., 0] > 100) & (img[..., 1] < 60)
+
+
+def test_cut_out_pixels_are_the_sprite_or_the_background(gpu):
+    img = render(gpu, scene())
+    red = red_mask(img)
+    assert red.sum() > 300
+    colours = {tuple(c) for c in img.reshape(-1, 3)}
+    assert len(colours) == 2  # alpha test: no blended edge, the disc or the clear colour
+
+
+@pytest.mark.parametrize("yaw", [math.radians(60), math.radians(-110), math.radians(180)])
+def test_the_quad_turns_to_face_the_eye(gpu, yaw):
+    def width(img):
+        cols = np.nonzero(red_mask(img).any(axis=0))[0]
+        return cols.max() - cols.min() + 1
+
+    front = render(gpu, scene(0.0))
+    turned = render(gpu, scene(yaw))
+    assert abs(width(turned) - width(front)) <= 1  # seen edge-on it would vanish
+    assert abs(red_mask(turned).sum() - red_mask(front).sum()) <= 0.03 * red_mask(front).sum()
+
+
+def test_the_transparent_part_hides_nothing(gpu):
+    with_box = render(gpu, scene(box=True))
+    green = (with_box[..., 1] > 150) & (with_box[..., 0] < 60)
+    assert green.sum() > 50  # the box is seen through the disc's transparent corners
+    alone = render(gpu, scene())
+    # where the disc is, it is in front of the box: its pixels are unchanged by the box
+    assert np.array_equal(with_box[red_mask(alone)], alone[red_mask(alone)])
+
+
+def test_billboards_cast_no_planar_shadow():
+    s = scene()
+    s.meshes.append(primitives.grid("ground", 4.0))
+    s.materials.append(Material("ground"))
+    from engine.drawlist import Instance
+
+    s.instances.append(Instance(len(s.meshes) - 1, len(s.materials) - 1))
+    s.worlds = np.concatenate([s.worlds, np.eye(4, dtype=np.float32)[None]])
+    shadow = s.add_planar_shadow((0, 1, 0, 0), receivers=[len(s.instances) - 1])
+    assert not set(shadow.casters) & s.billboards
+    with pytest.raises(ValueError, match="billboards .* cannot cast"):
+        s.add_planar_shadow((0, 1, 0, 0), receivers=[len(s.instances) - 1], casters=sorted(s.billboards))
+
+
+def test_bad_billboards_are_refused():
+    s = scene()
+    with pytest.raises(ValueError, match="base points"):
+        s.add_billboards("x", disc_texture(), [(0, 0, 0)], [(1, 1), (1, 1)])
+    with pytest.raises(ValueError, match="positive"):
+        s.add_billboards("x", disc_texture(), [(0, 0, 0)], [(0, 1)])
+    with pytest.raises(ValueError, match="alpha_ref"):
+        s.add_billboards("x", disc_texture(), [(0, 0, 0)], [(1, 1)], alpha_ref=300)
