@@ -144,6 +144,7 @@ class DrawList:
     sky: object = None  # engine.sky.Sky: a skybox behind everything (None: the clear colour)
     billboards: set = field(default_factory=set)  # instances drawn as cylindrical billboards
     billboard_alpha_ref: int = 128  # their ALPHAREF (one billboard pass: one reference)
+    particles: list = field(default_factory=list)  # engine.particles.ParticleSystem: GPU particles
 
     def append(self, other: DrawList, placement: np.ndarray) -> tuple[int, int]:
         """Add `other`'s meshes, materials, instances (placed by `placement`) and skins.

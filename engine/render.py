@@ -53,6 +53,10 @@ class SceneRenderer:
         billboards = set(scene.billboards)
         if scene.skins:
             self._make_crowds()
+        if scene.particles:
+            from engine.passes.particles import ParticlesGpu
+
+        self.particles = [ParticlesGpu(ctx, ps) for ps in scene.particles]
         self.main_view = ViewUniforms(self.scene_gpu, "main")
         self.layers, roles = self._scene_layers(_same, skip=skinned | receivers | mirrors | billboards)
         self.main_pass, self.skinned_pass = roles["scene"], roles.get("skinned")
@@ -142,6 +146,11 @@ class SceneRenderer:
                 draws = [SkinnedDraw(self.skinned_meshes[j], mat, slot) for j, mat, slot in flat_skinned]
                 add("skinned-shadows", lambda st: SkinnedForwardPass(sg, draws, cf, df, n, state=st,
                                                                      method=SkinMethod(scene.skin_method)), shadow_state)
+        if self.particles:  # light over everything else: last
+            from engine.passes.particles import ParticlePass, particle_state
+
+            for k, gpu in enumerate(self.particles):
+                add(f"particles-{k}", lambda st, _g=gpu: ParticlePass(sg, _g, cf, df, n, state=st), particle_state)
         return layers, roles
 
     def _mirror_layers(self, skip: set) -> None:
@@ -186,6 +195,13 @@ class SceneRenderer:
                 p.write_color(view.name, TextureDesc(RT_FORMAT, size), clear=view.clear_color)
                 p.write_depth(f"{view.name}-depth", TextureDesc(depth_format, size), clear=1.0, stencil_clear=0)
                 p.set_execute(self._view_pass(view, uniforms, fpass))
+        if self.particles:
+            # the particle buffers live outside the graph too; the update runs before any view draws them
+            g.import_buffer("particles", BufferDesc(sum(p.buffer.size for p in self.particles),
+                                                    usage=frozenset({"STORAGE"})))
+            with g.add_pass("particles", kind="compute") as p:
+                p.write_storage("particles", read_write=True)
+                p.set_execute(lambda pc: [gpu.step(pc.cpass) for gpu in self.particles])
         msaa = self.samples > 1
         color = MSAA_COLOR if msaa else "output"
         with g.add_pass("forward") as p:
@@ -193,6 +209,8 @@ class SceneRenderer:
                 p.sample(view.name)
             if computes:
                 p.read_storage("skinned-vertices")
+            if self.particles:
+                p.read_storage("particles")
             p.write_color(color, TextureDesc(self.color_format, sample_count=self.samples) if msaa else None,
                           clear=self.scene.clear_color)
             p.write_depth("depth", TextureDesc(depth_format, sample_count=self.samples), clear=1.0, stencil_clear=0)
@@ -203,6 +221,8 @@ class SceneRenderer:
             with g.add_pass("mirror") as p:
                 if computes:
                     p.read_storage("skinned-vertices")
+                if self.particles:
+                    p.read_storage("particles")
                 p.write_color(color)  # loads the frame
                 p.write_depth("depth", clear=1.0)  # a fresh depth buffer; the stencil is kept
                 if msaa:

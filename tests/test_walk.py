@@ -186,7 +186,8 @@ def test_walk_imports_no_wgpu():
     import subprocess
     import sys
 
-    code = ("import sys, engine.walk, engine.shadows, engine.mirrors, engine.sky, engine.scenes.demo\n"
+    code = ("import sys, engine.walk, engine.shadows, engine.mirrors, engine.sky, engine.particles, "
+            "engine.scenes.demo\n"
             "assert 'wgpu' not in sys.modules, sorted(m for m in sys.modules if 'wgpu' in m)\n")
     subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
 

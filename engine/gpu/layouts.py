@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from engine.particles import PARTICLE, PARTICLE_PARAMS
+
 f4 = np.float32
 
 # group 0: per frame (uniform) and per object (storage, indexed by instance_index)
@@ -86,3 +88,7 @@ SKIN_VERTEX_ATTRIBUTES = [
 SKIN_VERTEX_LAYOUT = {"array_stride": SKIN_INFLUENCE.itemsize, "step_mode": "vertex",
                       "attributes": SKIN_VERTEX_ATTRIBUTES}
 WGSL_STRUCTS["SkinInfluence"] = SKIN_INFLUENCE
+
+# GPU particles (engine.particles owns the dtypes; shaders/common/particles.wgsl mirrors them)
+WGSL_STRUCTS["Particle"] = PARTICLE
+WGSL_STRUCTS["ParticleParams"] = PARTICLE_PARAMS

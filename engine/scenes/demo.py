@@ -1,23 +1,24 @@
 """The demo world (for now): a lit, textured, depth-tested yard of a few objects, the project's
 skinned character walking on the spot, a stencil mirror at the back, alpha-tested billboard
-trees around, planar shadows of everything on the ground, and a skybox with the sun where the
-light comes from.
+trees around, a fountain of GPU particles, planar shadows of everything on the ground, and a
+skybox with the sun where the light comes from.
 
-Later issues grow it into the full world (terrain, water, particles, more characters).
+Later issues grow it into the full world (terrain, water, more characters).
 """
 from __future__ import annotations
 
 import numpy as np
 
-from engine import d3dx
+from engine import d3dx, particles
 from engine import sky as skies
 from engine.drawlist import Camera, DrawList, Instance, Light, Material
 from engine.scenes import primitives, textures
 
 
-def build(mirror: bool = True, sky: bool = True, trees: bool = True) -> DrawList:
+def build(mirror: bool = True, sky: bool = True, trees: bool = True, fountain: bool = True) -> DrawList:
     """The demo world; mirror=False leaves the mirror (and its frame) out, sky=False the skybox
-    (the clear colour shows instead), trees=False the billboard trees."""
+    (the clear colour shows instead), trees=False the billboard trees, fountain=False the
+    particles."""
     meshes = [primitives.grid("ground", size=12.0, tiles=6), primitives.box("crate"),
               primitives.sphere("ball", radius=0.6), primitives.box("pillar", size=(0.5, 2.5, 0.5))]
     checker = textures.checker("ground-checker", size=64, cells=2)
@@ -49,6 +50,10 @@ def build(mirror: bool = True, sky: bool = True, trees: bool = True) -> DrawList
         scene.add_billboards("trees", textures.tree("tree"), bases, sizes)
     # every object but the glass casts a planar shadow on the ground (instance 0), darkening it once
     casters = [i for i in range(1, len(scene.instances)) if i != glass and i not in scene.billboards]
+    if fountain:  # GPU particles, moved by a compute pass
+        scene.particles.append(particles.ParticleSystem("fountain", origin=(2.6, 0.0, 2.2), count=400,
+                                                        color_start=(0.55, 0.75, 1.0, 0.45),
+                                                        color_end=(0.2, 0.4, 0.9, 0.0)))
     scene.add_planar_shadow((0.0, 1.0, 0.0, 0.0), receivers=[0], casters=casters, color=(0.02, 0.03, 0.08),
                             opacity=0.55)
     return scene
@@ -100,3 +105,5 @@ def animate(scene: DrawList, t: float) -> None:
     xs, own, first, count = scene.state["character"]
     xs.animate(own, t)  # poses the shared palettes
     scene.worlds[first:first + count] = own.worlds @ CHARACTER_PLACE
+    for ps in scene.particles:
+        ps.time = t

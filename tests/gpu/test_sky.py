@@ -87,8 +87,8 @@ def test_the_eye_position_does_not_move_the_sky(gpu):
 def test_sky_only_where_no_geometry_is(gpu):
     from engine.scenes import demo
 
-    with_sky = demo.build(mirror=False)
-    plain = demo.build(mirror=False)
+    with_sky = demo.build(mirror=False, fountain=False)
+    plain = demo.build(mirror=False, fountain=False)
     plain.sky = None
     for s in (with_sky, plain):
         demo.animate(s, 1.0)
