@@ -63,6 +63,10 @@ class Material:
     texture: Texture | None = None
     lit: bool = True  # False: colour = diffuse * texture + emissive (no lighting)
     render_target: str | None = None  # samples this render-graph texture instead of `texture`
+    # D3D9 texture transform, 3 x 3 for (u, v, 1) row vectors (scroll, rotate, scale the uvs)
+    uv_transform: tuple = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+    flipbook_frames: int = 1  # > 1: the texture holds this many frames stacked top to bottom
+    flipbook_frame: float = 0.0  # the frame shown (wraps)
 
 
 @dataclass(frozen=True)
@@ -145,6 +149,8 @@ class DrawList:
     billboards: set = field(default_factory=set)  # instances drawn as cylindrical billboards
     billboard_alpha_ref: int = 128  # their ALPHAREF (one billboard pass: one reference)
     particles: list = field(default_factory=list)  # engine.particles.ParticleSystem: GPU particles
+    ground_height: object = None  # callable (x, z) -> height of a terrain, for walking on it
+    animated_materials: set = field(default_factory=set)  # materials re-uploaded every frame
 
     def append(self, other: DrawList, placement: np.ndarray) -> tuple[int, int]:
         """Add `other`'s meshes, materials, instances (placed by `placement`) and skins.

@@ -287,6 +287,8 @@ class SceneRenderer:
         if width <= 0 or height <= 0:
             return False
         self.scene_gpu.upload_objects()
+        for k in self.scene.animated_materials:  # texture transforms, flipbook frames: a write each
+            self.scene_gpu.update_material(k)
         if self.skinned_pass is not None:
             self._upload_skins()
         return self.runner.run((width, height), {"output": output})

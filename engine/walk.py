@@ -2,7 +2,8 @@
 
 Left-handed like the rest of xframe: yaw 0 looks along +z, a positive yaw turns right (towards
 +x), a positive pitch looks up. Walking moves in the ground plane whatever the pitch (a walk,
-not a fly-through), at the eye height the walk started with. The walk stays inside the scene's
+not a fly-through), at the eye height the walk started with (above the ground under it, on a
+terrain: DrawList.ground_height). The walk stays inside the scene's
 ground area and out of the objects standing on it (their boxes in x-z, pushed out by the eye's
 radius), so a user cannot walk off the world or into a pillar.
 
@@ -76,8 +77,9 @@ class WalkArea:
 
     def __init__(self, ground: tuple[float, float, float, float] | None = None,
                  obstacles: np.ndarray | None = None, radius: float = RADIUS, scale: float = 1.0,
-                 bounds: np.ndarray | None = None):
+                 bounds: np.ndarray | None = None, height=None):
         self.ground = ground  # (xmin, zmin, xmax, zmax) or None: unbounded
+        self.height = height  # callable (x, z) -> ground height of a terrain, or None: flat
         self.obstacles = np.zeros((0, 4)) if obstacles is None else np.asarray(obstacles, np.float64).reshape(-1, 4)
         self.radius = radius
         self.scale = scale
@@ -94,6 +96,20 @@ class WalkArea:
         bounds = np.stack([boxes[:, 0].min(axis=0), boxes[:, 1].max(axis=0)])
         scale = max(1.0, float(np.linalg.norm(bounds[1] - bounds[0])) / SCALE_SIZE)
         radius *= scale
+        # a billboard tree is in the way at its trunk, not across its whole canopy
+        for i in scene.billboards:
+            mid, half = boxes[i].mean(axis=0), (boxes[i, 1] - boxes[i, 0]) * 0.125
+            boxes[i, 0, [0, 2]], boxes[i, 1, [0, 2]] = (mid - half)[[0, 2]], (mid + half)[[0, 2]]
+        if scene.ground_height is not None:
+            # a terrain: it is the ground (its box bounds the walk); everything else stands on it;
+            # terrains are in metres, walked at walking speed however large they are
+            scale, radius = 1.0, radius / scale
+            area = (boxes[:, 1, 0] - boxes[:, 0, 0]) * (boxes[:, 1, 2] - boxes[:, 0, 2])
+            k = int(np.argmax(area))
+            g = boxes[k]
+            others = np.delete(boxes, k, axis=0)
+            return cls((float(g[0, 0]), float(g[0, 2]), float(g[1, 0]), float(g[1, 2])),
+                       others[:, :, [0, 2]].reshape(-1, 4), radius, scale, bounds, height=scene.ground_height)
         height = boxes[:, 1, 1] - boxes[:, 0, 1]
         flat = height < 0.05
         ground = None
@@ -141,11 +157,18 @@ class WalkCamera:
     def __init__(self, eye, yaw: float = 0.0, pitch: float = 0.0, *, area: WalkArea | None = None,
                  fovy: float = math.pi / 4, znear: float = 0.1, zfar: float = 100.0):
         self.x, self.height, self.z = (float(v) for v in eye)
+        self.area = area or WalkArea()
+        # on a terrain the eye keeps its height above the ground under it
+        self.eye_offset = self.height - float(self.area.height(self.x, self.z)) if self.area.height else None
         self.yaw = float(yaw)
         self.pitch = float(np.clip(pitch, -PITCH_LIMIT, PITCH_LIMIT))
-        self.area = area or WalkArea()
         self.fovy, self.znear, self.zfar = fovy, znear, zfar
         self.x, self.z = self.area.resolve(self.x, self.z)
+        self._follow_ground()
+
+    def _follow_ground(self) -> None:
+        if self.eye_offset is not None:
+            self.height = float(self.area.height(self.x, self.z)) + self.eye_offset
 
     @classmethod
     def from_camera(cls, cam: Camera, area: WalkArea | None = None) -> WalkCamera:
@@ -191,6 +214,7 @@ class WalkCamera:
         n = max(1, math.ceil(math.hypot(dx, dz) / (0.5 * self.area.radius)))
         for _ in range(n):
             self.x, self.z = self.area.resolve(self.x + dx / n, self.z + dz / n)
+        self._follow_ground()
 
     def camera(self) -> Camera:
         eye = np.array(self.eye)

@@ -186,7 +186,7 @@ def test_walk_imports_no_wgpu():
     import subprocess
     import sys
 
-    code = ("import sys, engine.walk, engine.shadows, engine.mirrors, engine.sky, engine.particles, "
+    code = ("import sys, engine.walk, engine.shadows, engine.mirrors, engine.sky, engine.particles, engine.terrain, "
             "engine.scenes.demo\n"
             "assert 'wgpu' not in sys.modules, sorted(m for m in sys.modules if 'wgpu' in m)\n")
     subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
@@ -210,3 +210,21 @@ def test_big_scenes_walk_faster_and_the_depth_range_covers_the_walk():
     assert w.z == pytest.approx(-600 + WALK_SPEED * area.scale)
     w.update(60.0, keys("w"))  # into the statue: stopped by its box
     assert w.z == pytest.approx(-50.0 - area.radius)
+
+
+def test_walking_on_a_terrain_keeps_the_eye_above_the_ground():
+    from engine.scenes import terrain
+
+    scene = terrain.build()
+    area = WalkArea.of_scene(scene, scene.camera.eye[1])
+    assert area.height is scene.ground_height and area.scale == 1.0
+    w = WalkCamera.from_camera(scene.camera, area)
+    above = w.height - float(scene.ground_height(w.x, w.z))
+    assert above == pytest.approx(1.7, abs=1e-6)
+    heights = []
+    for _ in range(120):  # 4 s uphill and down, through the valley
+        w.update(1 / 30, keys("w"))
+        heights.append(w.height)
+        assert w.height - float(scene.ground_height(w.x, w.z)) == pytest.approx(above, abs=1e-6)
+    assert np.ptp(heights) > 0.5  # the ground did go up or down on the way
+    assert area.ground[0] <= w.x <= area.ground[2] and area.ground[1] <= w.z <= area.ground[3]

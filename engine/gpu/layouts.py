@@ -30,6 +30,11 @@ MATERIAL = np.dtype([
     ("diffuse", f4, 4),
     ("specular", f4, 4),  # rgb + power
     ("emissive", f4, 4),  # rgb + lit flag (1 lit, 0 unlit)
+    # D3D texture transform (D3DTS_TEXTURE0 with TEXTURETRANSFORMFLAGS COUNT2): (u, v, 1) x M,
+    # the columns of M's first two output coordinates
+    ("uv_u", f4, 4),
+    ("uv_v", f4, 4),
+    ("flipbook", f4, 4),  # frames (rows of the texture), current frame, 0, 0
 ])
 
 GROUP_FRAME, GROUP_MATERIAL = 0, 1

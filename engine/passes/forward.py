@@ -32,6 +32,9 @@ def material_record(mat: Material) -> np.ndarray:
     data["diffuse"] = mat.diffuse
     data["specular"] = (*mat.specular, mat.power)
     data["emissive"] = (*mat.emissive, 1.0 if mat.lit else 0.0)
+    m = np.asarray(mat.uv_transform, np.float32).reshape(3, 3)  # row vectors: (u, v, 1) x M
+    data["uv_u"], data["uv_v"] = (*m[:, 0], 0.0), (*m[:, 1], 0.0)
+    data["flipbook"] = (mat.flipbook_frames, mat.flipbook_frame, 0.0, 0.0)
     return data
 
 

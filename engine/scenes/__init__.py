@@ -7,6 +7,7 @@ BUILTIN = {
     "demo": "engine.scenes.demo",
     "conventions": "engine.scenes.conventions",
     "monitor": "engine.scenes.monitor",
+    "terrain": "engine.scenes.terrain",
 }
 
 

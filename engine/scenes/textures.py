@@ -51,3 +51,24 @@ def tree(name: str = "tree", size: int = 128, seed: int = 3) -> Texture:
     rgb = np.where(canopy[..., None], leaf, np.where(trunk[..., None], bark, leaf[canopy].mean(axis=0)))
     alpha = np.where(canopy | trunk, 255, 0)
     return Texture(name, np.concatenate([rgb, alpha[..., None]], axis=2).astype(np.uint8))
+
+
+def water_flipbook(name: str = "water", size: int = 64, frames: int = 16, seed: int = 9) -> Texture:
+    """`frames` frames of rippling water stacked top to bottom (a flipbook for
+    Material.flipbook_frames). Each frame tiles (whole wave numbers across the tile) and the
+    sequence loops (whole cycles over the frames): sums of sines, shaded by their slope."""
+    rng = np.random.default_rng(seed)
+    y, x = np.mgrid[0:size, 0:size] / size
+    f = np.arange(frames)[:, None, None] / frames
+    waves = [(int(rng.integers(1, 4)), int(rng.integers(-3, 4)), int(rng.integers(1, 3)), rng.uniform(0.5, 1.0))
+             for _ in range(6)]
+    slope = np.zeros((frames, size, size))
+    for kx, ky, cycles, amp in waves:
+        phase = 2 * np.pi * (kx * x + ky * y + cycles * f)
+        slope += amp * np.cos(phase) * (kx + ky) / 4.0
+    light = (slope - slope.min()) / np.ptp(slope)
+    deep, shallow = np.array([20, 70, 95]), np.array([60, 140, 160])
+    rgb = deep + (shallow - deep) * light[..., None] ** 1.5
+    rgb = rgb + 120 * (light[..., None] > 0.93)  # glints
+    px = np.concatenate([np.clip(rgb, 0, 255), np.full(rgb.shape[:-1] + (1,), 255)], axis=-1)
+    return Texture(name, px.reshape(frames * size, size, 4).astype(np.uint8))

@@ -62,7 +62,7 @@ fn vs_main(@location(0) pos: vec3f, @location(1) normal: vec3f, @location(2) uv:
 @fragment
 fn fs_main(in: VsOut) -> @location(0) vec4f {
   clip_test(in.world_pos);
-  let base = material.diffuse * textureSample(diffuse_map, diffuse_sampler, in.uv);
+  let base = material.diffuse * sample_material(in.uv);
   alpha_test(base.a);
   var rgb = base.rgb;
   if (material.emissive.w > 0.5) {

@@ -11,8 +11,9 @@ CHARACTER = str(Path(__file__).resolve().parents[2] / "assets" / "character" / "
 
 
 @pytest.mark.parametrize("scene, skinning", [("demo", "vertex-shader"), ("monitor", "vertex-shader"),
+                                             ("terrain", "vertex-shader"),
                                              (CHARACTER, "compute"), (CHARACTER, "software")],
-                         ids=["demo", "monitor", "character-compute", "character-software"])
+                         ids=["demo", "monitor", "terrain", "character-compute", "character-software"])
 def test_100_frames_create_nothing_after_warm_up(gpu, gpu_creations, scene, skinning):
     counts = gpu_creations
     cap = Capturer(gpu, CaptureSpec(scene, 160, 90, skinning=skinning))
