@@ -12,9 +12,10 @@ import math
 
 import wgpu
 
-from engine import particles, renderstate
+from engine import particles
 from engine.gpu import layouts
 from engine.passes.forward import DEPTH_FORMAT, SceneGpu, ViewUniforms
+from engine.passes.statepass import StatePass
 from engine.renderstate import RenderState
 
 UPDATE_SHADER, DRAW_SHADER = "passes/particles_update.wgsl", "passes/particles_draw.wgsl"
@@ -95,37 +96,18 @@ class ParticlesGpu:
         self.steps_done += n
 
 
-class ParticlePass:
+class ParticlePass(StatePass):
     """Draws one emitter's buffer as sprites, under `state` (PARTICLE_STATE or a mirror's)."""
+
+    name, shader = "particles", DRAW_SHADER
 
     def __init__(self, scene_gpu: SceneGpu, gpu: ParticlesGpu, color_format: str, depth_format: str = DEPTH_FORMAT,
                  sample_count: int = 1, state: RenderState = PARTICLE_STATE):
-        self.sg, self.gpu = scene_gpu, gpu
-        self.color_format, self.depth_format, self.sample_count = color_format, depth_format, sample_count
-        self.features = tuple(scene_gpu.ctx.adapter.features)
-        self.set_state(state)
+        self.gpu = gpu
+        super().__init__(scene_gpu, color_format, depth_format, sample_count, state)
 
-    def set_state(self, state: RenderState) -> None:
-        renderstate.validate(state, self.color_format, self.depth_format, self.sample_count, features=self.features)
-        self.state = state
-        self._dynamic = renderstate.dynamic_state(state)
-
-    def pipeline(self):
-        args = (self.state, self.color_format, self.depth_format, self.sample_count)
-        ctx = self.sg.ctx
-
-        def make(device):
-            parts = renderstate.pipeline_descriptor_parts(*args, features=self.features)
-            module = ctx.shaders.get(DRAW_SHADER)
-            layout = device.create_pipeline_layout(label="particles", bind_group_layouts=[
-                self.sg.frame_layout, ctx.pipelines.bind_group_layout("particles-draw", _DRAW_ENTRIES)])
-            return device.create_render_pipeline(
-                label="particles", layout=layout, vertex={"module": module, "entry_point": "vs_main"},
-                primitive=parts["primitive"], depth_stencil=parts["depth_stencil"], multisample=parts["multisample"],
-                fragment={"module": module, "entry_point": "fs_main", "targets": [parts["color_target"]]})
-
-        return ctx.pipelines.render_pipeline(("particles", renderstate.pipeline_key(*args, features=self.features)),
-                                             make)
+    def own_layout(self):
+        return self.sg.ctx.pipelines.bind_group_layout("particles-draw", _DRAW_ENTRIES)
 
     def draw(self, rpass, view: ViewUniforms) -> None:
         self._dynamic.apply(rpass)

@@ -10,9 +10,9 @@ from __future__ import annotations
 import numpy as np
 import wgpu
 
-from engine import renderstate
 from engine.gpu import layouts
 from engine.passes.forward import DEPTH_FORMAT, SceneGpu, ViewUniforms
+from engine.passes.statepass import StatePass
 from engine.renderstate import RenderState
 from engine.sky import Sky
 
@@ -39,48 +39,28 @@ def create_cube_texture(device, sky: Sky):
     return tex
 
 
-class SkyPass:
+class SkyPass(StatePass):
+    name, shader = "sky", SHADER
+
     def __init__(self, scene_gpu: SceneGpu, sky: Sky, color_format: str, depth_format: str = DEPTH_FORMAT,
                  sample_count: int = 1, state: RenderState = SKY_STATE):
-        self.sg, self.sky = scene_gpu, sky
-        self.color_format, self.depth_format, self.sample_count = color_format, depth_format, sample_count
-        self.features = tuple(scene_gpu.ctx.adapter.features)
+        self.sky = sky
         self._build(scene_gpu.ctx)
-        self.set_state(state)
+        super().__init__(scene_gpu, color_format, depth_format, sample_count, state)
         scene_gpu.ctx.on_rebuild(self)
 
     def rebuild(self, ctx) -> None:
         self._build(ctx)
-        self.set_state(self.state)
 
     def _build(self, ctx) -> None:
         device = ctx.device
-        self.layout = ctx.pipelines.bind_group_layout("sky", SKY_ENTRIES)
         view = create_cube_texture(device, self.sky).create_view(dimension="cube")
         sampler = device.create_sampler(label="sky", mag_filter="linear", min_filter="linear")
-        self.group = device.create_bind_group(label="sky", layout=self.layout, entries=[
+        self.group = device.create_bind_group(label="sky", layout=self.own_layout(ctx), entries=[
             {"binding": 0, "resource": view}, {"binding": 1, "resource": sampler}])
 
-    def set_state(self, state: RenderState) -> None:
-        renderstate.validate(state, self.color_format, self.depth_format, self.sample_count, features=self.features)
-        self.state = state
-        self._dynamic = renderstate.dynamic_state(state)
-
-    def pipeline(self):
-        args = (self.state, self.color_format, self.depth_format, self.sample_count)
-        key = ("sky", renderstate.pipeline_key(*args, features=self.features))
-        ctx = self.sg.ctx
-
-        def make(device):
-            parts = renderstate.pipeline_descriptor_parts(*args, features=self.features)
-            module = ctx.shaders.get(SHADER)
-            layout = device.create_pipeline_layout(label="sky", bind_group_layouts=[self.sg.frame_layout, self.layout])
-            return device.create_render_pipeline(
-                label="sky", layout=layout, vertex={"module": module, "entry_point": "vs_main"},
-                primitive=parts["primitive"], depth_stencil=parts["depth_stencil"], multisample=parts["multisample"],
-                fragment={"module": module, "entry_point": "fs_main", "targets": [parts["color_target"]]})
-
-        return ctx.pipelines.render_pipeline(key, make)
+    def own_layout(self, ctx=None):
+        return (ctx or self.sg.ctx).pipelines.bind_group_layout("sky", SKY_ENTRIES)
 
     def draw(self, rpass, view: ViewUniforms) -> None:
         self._dynamic.apply(rpass)

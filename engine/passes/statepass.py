@@ -1,0 +1,48 @@
+"""What the procedural passes (sky, particles) share: formats, a D3D9 RenderState with its
+validation and dynamic state, and a pipeline of the shader's vs_main/fs_main over the frame
+group and one group of the pass's own, cached by state key. No vertex buffers: the vertex
+stage makes its geometry from vertex and instance indices.
+"""
+from __future__ import annotations
+
+from engine import renderstate
+from engine.passes.forward import SceneGpu
+from engine.renderstate import RenderState
+
+
+class StatePass:
+    name = "state-pass"  # label and pipeline cache key
+    shader = ""  # under shaders/
+
+    def __init__(self, scene_gpu: SceneGpu, color_format: str, depth_format: str, sample_count: int,
+                 state: RenderState):
+        self.sg = scene_gpu
+        self.color_format, self.depth_format, self.sample_count = color_format, depth_format, sample_count
+        self.features = tuple(scene_gpu.ctx.adapter.features)
+        self.set_state(state)
+
+    def set_state(self, state: RenderState) -> None:
+        renderstate.validate(state, self.color_format, self.depth_format, self.sample_count, features=self.features)
+        self.state = state
+        self._dynamic = renderstate.dynamic_state(state)
+
+    def own_layout(self):
+        """The bind group layout of group 1 (the pass's own resources)."""
+        raise NotImplementedError
+
+    def pipeline(self):
+        args = (self.state, self.color_format, self.depth_format, self.sample_count)
+        ctx = self.sg.ctx
+
+        def make(device):
+            parts = renderstate.pipeline_descriptor_parts(*args, features=self.features)
+            module = ctx.shaders.get(self.shader)
+            layout = device.create_pipeline_layout(label=self.name,
+                                                   bind_group_layouts=[self.sg.frame_layout, self.own_layout()])
+            return device.create_render_pipeline(
+                label=self.name, layout=layout, vertex={"module": module, "entry_point": "vs_main"},
+                primitive=parts["primitive"], depth_stencil=parts["depth_stencil"], multisample=parts["multisample"],
+                fragment={"module": module, "entry_point": "fs_main", "targets": [parts["color_target"]]})
+
+        return ctx.pipelines.render_pipeline((self.name, renderstate.pipeline_key(*args, features=self.features)),
+                                             make)
