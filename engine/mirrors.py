@@ -78,7 +78,7 @@ def backdrop_state(base: RenderState) -> RenderState:
 def in_mirror(state: RenderState, mirror: PlanarMirror) -> RenderState:
     """Step 2: `state` as drawn in the reflection: flipped culling, the mirror's clip plane, and
     the stencil test extended to the mirror bit (a state's own stencil use keeps the low bits)."""
-    planes = list(state.CLIPPLANES) + [(0.0, 0.0, 0.0, 0.0)] * (6 - len(state.CLIPPLANES))
+    planes = list(state.CLIPPLANES)  # always six: RenderState normalises them
     if state.CLIPPLANEENABLE >> CLIP_SLOT & 1:
         raise RenderStateError(f"CLIPPLANEENABLE={state.CLIPPLANEENABLE:#x}: user clip plane {CLIP_SLOT} is "
                                "the mirror's in the reflection; use planes 0 to 4 in a scene with a mirror")

@@ -13,7 +13,10 @@ from engine.drawlist import DrawList
 from engine.gpu.executor import GpuTexture, GraphRunner
 from engine.graph import BufferDesc, RenderGraph, Size, TextureDesc
 from engine.passes.forward import DEPTH_FORMAT, ForwardPass, SceneGpu, ViewUniforms
+from engine.passes.particles import ParticlePass, ParticlesGpu, particle_state
+from engine.passes.sky import SkyPass, sky_state
 from engine.renderstate import RenderState
+from engine.shadows import receiver_state, shadow_state
 
 RT_FORMAT = "rgba8unorm-srgb"
 MSAA_SAMPLES = (1, 4)
@@ -53,16 +56,15 @@ class SceneRenderer:
         billboards = set(scene.billboards)
         if scene.skins:
             self._make_crowds()
-        if scene.particles:
-            from engine.passes.particles import ParticlesGpu
-
         self.particles = [ParticlesGpu(ctx, ps) for ps in scene.particles]
         self.main_view = ViewUniforms(self.scene_gpu, "main")
-        self.layers, roles = self._scene_layers(_same, skip=skinned | receivers | mirrors | billboards)
+        # instances the plain scene pass leaves to their own layers
+        drawn_apart = skinned | receivers | mirrors | billboards
+        self.layers, roles = self._scene_layers(_same, skip=drawn_apart)
         self.main_pass, self.skinned_pass = roles["scene"], roles.get("skinned")
-        self.mirror_layers = []
+        self.mirror_layers, self._mirror_draws = [], []
         if scene.mirrors:
-            self._mirror_layers(skinned | receivers | mirrors | billboards)
+            self._mirror_layers(drawn_apart)
         self.rt_views = [(v, ViewUniforms(self.scene_gpu, v.name),
                           ForwardPass(self.scene_gpu, RT_FORMAT, depth_format, skip_render_target=v.name,
                                       skip_instances=skinned | mirrors | billboards))
@@ -94,8 +96,6 @@ class SceneRenderer:
         characters, then planar shadows (receivers mark the stencil, flattened casters blend once
         over marked pixels; a skinned caster's shadow draws the same skinned vertices).
         Returns (layers, {role: pass})."""
-        from engine.shadows import receiver_state, shadow_state
-
         scene, sg, cf, df, n = self.scene, self.scene_gpu, self.color_format, self.depth_format, self.samples
         plain = RenderState()
         layers, roles = [], {}
@@ -127,8 +127,6 @@ class SceneRenderer:
             add("receivers", lambda st: ForwardPass(sg, cf, df, n, state=st, draws=[
                 (scene.instances[i].material, scene.instances[i].mesh, i) for i in receivers]), receiver_state)
         if scene.sky is not None:  # after the opaque geometry: drawn only where nothing is
-            from engine.passes.sky import SkyPass, sky_state
-
             add("sky", lambda st: SkyPass(sg, scene.sky, cf, df, n, state=st), sky_state)
         if scene.shadows:
             skinned = {b.instance: k for k, b in enumerate(scene.skins)}
@@ -140,17 +138,12 @@ class SceneRenderer:
                     else:
                         rigid.append((sh.material, scene.instances[c].mesh, start + k))
             add("shadows", lambda st: ForwardPass(sg, cf, df, n, state=st, draws=rigid), shadow_state)
-            if flat_skinned:
-                from engine.gpu.skinning import SkinMethod, SkinnedDraw, SkinnedForwardPass
-
-                draws = [SkinnedDraw(self.skinned_meshes[j], mat, slot) for j, mat, slot in flat_skinned]
-                add("skinned-shadows", lambda st: SkinnedForwardPass(sg, draws, cf, df, n, state=st,
-                                                                     method=SkinMethod(scene.skin_method)), shadow_state)
-        if self.particles:  # light over everything else: last
-            from engine.passes.particles import ParticlePass, particle_state
-
-            for k, gpu in enumerate(self.particles):
-                add(f"particles-{k}", lambda st, _g=gpu: ParticlePass(sg, _g, cf, df, n, state=st), particle_state)
+            if flat_skinned:  # scene.skins is set, so SkinnedDraw and method are too
+                shadow_draws = [SkinnedDraw(self.skinned_meshes[j], mat, slot) for j, mat, slot in flat_skinned]
+                add("skinned-shadows", lambda st: SkinnedForwardPass(sg, shadow_draws, cf, df, n, state=st,
+                                                                     method=method), shadow_state)
+        for k, gpu in enumerate(self.particles):  # light over everything else: last
+            add(f"particles-{k}", lambda st, _g=gpu: ParticlePass(sg, _g, cf, df, n, state=st), particle_state)
         return layers, roles
 
     def _mirror_layers(self, skip: set) -> None:
@@ -175,7 +168,9 @@ class SceneRenderer:
         surface_pass = ForwardPass(sg, cf, df, n, draws=surface, state=mirrors.surface_state(RenderState()))
         self.mirror_layers = [*([(backdrop, mirrors.backdrop_state)] if backdrop else []), *reflected,
                               (surface_pass, mirrors.surface_state)]
-        self._mirror_backdrop, self._mirror_surface = backdrop, surface_pass
+        # the glass (backdrop, surface) is seen directly, the rest through the reflection
+        self._mirror_draws = [(p, self.main_view if p is backdrop or p is surface_pass else self.mirror_view)
+                              for p, _ in self.mirror_layers]
 
     def _build_graph(self, depth_format: str) -> RenderGraph:
         g = RenderGraph()
@@ -252,10 +247,8 @@ class SceneRenderer:
     def _mirror_pass(self, pc) -> None:
         w, h = pc.extent
         self.mirror_view.update(self.scene.camera, w / h, reflect=self.reflection)
-        for fpass, _ in self.mirror_layers:
-            # the glass (backdrop, surface) is seen directly, the rest through the reflection
-            glass = fpass is self._mirror_backdrop or fpass is self._mirror_surface
-            fpass.draw(pc.rpass, self.main_view if glass else self.mirror_view)
+        for fpass, view in self._mirror_draws:
+            fpass.draw(pc.rpass, view)
 
     def set_state(self, state) -> None:
         """D3D9 render states for every forward pass of the frame (scene, characters, views); the

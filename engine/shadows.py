@@ -43,17 +43,18 @@ def light_vector(direction) -> np.ndarray:
     return np.array([*(d / np.linalg.norm(d)), 0.0])
 
 
-def shadow_worlds(worlds: np.ndarray, shadow: PlanarShadow, direction, out: np.ndarray) -> np.ndarray:
-    """out[k] = worlds[casters[k]] x Shadow(L, plane), for every caster at once.
+def shadow_worlds(worlds: np.ndarray, casters: np.ndarray, plane, direction, out: np.ndarray) -> np.ndarray:
+    """out[k] = worlds[casters[k]] x Shadow(L, plane), for every caster at once (casters: an
+    index array made at load time).
 
     A light on the far side of the plane (P.L <= 0) lights none of it: D3DXMatrixShadow would put
     every vertex at w < 0, so the matrices are zero instead and nothing is drawn."""
     light = light_vector(direction)
-    if float(np.dot(d3dx.plane_normalize(shadow.plane), light)) <= 0.0:
+    if float(np.dot(d3dx.plane_normalize(plane), light)) <= 0.0:
         out[...] = 0.0
         return out
-    s = d3dx.shadow(light, shadow.plane).astype(np.float32)
-    np.matmul(worlds[list(shadow.casters)], s, out=out)
+    s = d3dx.shadow(light, plane).astype(np.float32)
+    np.matmul(worlds[casters], s, out=out)
     return out
 
 

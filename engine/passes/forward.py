@@ -15,6 +15,7 @@ from engine.drawlist import Camera, DrawList, Material
 from engine.gpu import layouts
 from engine.gpu.upload import WHITE, GpuMesh, create_texture
 from engine.renderstate import RenderState
+from engine.shadows import shadow_worlds
 
 DEPTH_FORMAT = wgpu.TextureFormat.depth24plus_stencil8
 
@@ -71,6 +72,10 @@ class SceneGpu:
             n += len(sh.casters)
         self.object_count = n
         self._shadow_worlds = np.zeros((n - len(scene.instances), 4, 4), np.float32)
+        n0 = len(scene.instances)  # per shadow: its casters' indices and its rows of _shadow_worlds
+        self._shadow_jobs = [(sh.plane, np.asarray(sh.casters, np.intp),
+                              self._shadow_worlds[start - n0:start - n0 + len(sh.casters)])
+                             for sh, start in zip(scene.shadows, self.shadow_slots)]
         self._build(ctx)
         ctx.on_rebuild(self)
 
@@ -141,14 +146,11 @@ class SceneGpu:
         if scene.instances:
             # no copy when worlds is already contiguous float32 (DrawList keeps it so)
             self.ctx.queue.write_buffer(self.object_buffer, 0, np.ascontiguousarray(scene.worlds, np.float32))
-        if scene.shadows:
-            from engine.shadows import shadow_worlds
-
-            n0 = len(scene.instances)
-            for sh, start in zip(scene.shadows, self.shadow_slots):
-                shadow_worlds(scene.worlds, sh, scene.light.direction,
-                              self._shadow_worlds[start - n0:start - n0 + len(sh.casters)])
-            self.ctx.queue.write_buffer(self.object_buffer, n0 * layouts.OBJECT.itemsize, self._shadow_worlds)
+        if self._shadow_jobs:
+            for plane, casters, out in self._shadow_jobs:
+                shadow_worlds(scene.worlds, casters, plane, scene.light.direction, out)
+            self.ctx.queue.write_buffer(self.object_buffer, len(scene.instances) * layouts.OBJECT.itemsize,
+                                        self._shadow_worlds)
 
 
 class ViewUniforms:

@@ -50,8 +50,9 @@ class ParticlesGpu:
 
     def _build(self, ctx) -> None:
         device, ps = ctx.device, self.system
+        self._initial = particles.initial_state(ps)  # also what a restart writes back
         self.buffer = device.create_buffer_with_data(
-            label=f"{ps.name}-particles", data=particles.initial_state(ps).tobytes(),
+            label=f"{ps.name}-particles", data=self._initial.tobytes(),
             usage=wgpu.BufferUsage.STORAGE | wgpu.BufferUsage.COPY_DST | wgpu.BufferUsage.COPY_SRC)
         self.params = device.create_buffer_with_data(
             label=f"{ps.name}-params", data=ps.params(particles.STEP).tobytes(),
@@ -61,7 +62,6 @@ class ParticlesGpu:
         entries = [{"binding": 0, "resource": {"buffer": self.buffer}}, {"binding": 1, "resource": {"buffer": self.params}}]
         self.update_group = device.create_bind_group(label=f"{ps.name}-update", layout=update_layout, entries=entries)
         self.draw_group = device.create_bind_group(label=f"{ps.name}-draw", layout=draw_layout, entries=entries)
-        self._initial = particles.initial_state(ps)
         self.steps_done = 0
 
     def pipeline(self):
