@@ -24,8 +24,11 @@ numpy's float parser; a malformed number is then located run by run for the erro
 """
 from __future__ import annotations
 
+import os
 import re
+import threading
 import warnings
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
@@ -89,13 +92,14 @@ def _parse(buf: bytes, dtype):
             raise ValueError(str(exc)) from None
 
 
-def _chunks(runs: list):
-    """Lists of (run index, piece) of about CHUNK_BYTES; a longer run is cut between numbers."""
+def _chunks(runs: list, limit: int = CHUNK_BYTES):
+    """Lists of (run index, piece) of about ``limit`` bytes; a longer run is cut between
+    numbers."""
     chunk, size = [], 0
     for index, run in enumerate(runs):
         at, n = 0, len(run)
-        while n - at > CHUNK_BYTES - size:
-            cut = _CUT.search(run, at + max(CHUNK_BYTES - size, 1))
+        while n - at > limit - size:
+            cut = _CUT.search(run, at + max(limit - size, 1))
             if cut is None:
                 break
             chunk.append((index, run[at:cut.start()]))
@@ -103,7 +107,7 @@ def _chunks(runs: list):
             chunk, size, at = [], 0, cut.start()
         chunk.append((index, run[at:] if at else run))
         size += n - at + 1
-        if size >= CHUNK_BYTES:
+        if size >= limit:
             yield chunk
             chunk, size = [], 0
     if chunk:
@@ -112,15 +116,46 @@ def _chunks(runs: list):
 
 def _fast(runs: list):
     pieces: list[list[np.ndarray]] = [[] for _ in runs]
-    for chunk in _chunks(runs):
-        values = _fast_chunk([piece for _, piece in chunk])
-        if values is None:  # an exponent, or something to locate: this chunk the careful way
-            values = _slow([piece for _, piece in chunk])
-            if values is None:
-                return None
+    total = sum(len(run) + 1 for run in runs)
+    pool = _pool() if total > CHUNK_BYTES else None
+    # as many chunks as threads when that keeps them under CHUNK_BYTES (equal shares finish
+    # together); smaller chunks would only add Python work contending for the GIL
+    limit = CHUNK_BYTES
+    if pool is not None:
+        parts = -(-total // CHUNK_BYTES)
+        limit = -(-total // (-(-parts // _WORKERS) * _WORKERS))
+    chunks = list(_chunks(runs, limit))
+    done = pool.map(_chunk_values, chunks) if pool else map(_chunk_values, chunks)
+    for chunk, values in zip(chunks, done):
+        if values is None:
+            return None
         for (index, _), v in zip(chunk, values):
             pieces[index].append(v)
     return [p[0] if len(p) == 1 else np.concatenate(p) for p in pieces]
+
+
+def _chunk_values(chunk: list):
+    values = _fast_chunk([piece for _, piece in chunk])
+    if values is None:  # an exponent, or something to locate: this chunk the careful way
+        values = _slow([piece for _, piece in chunk])
+    return values
+
+
+_WORKERS = min(len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
+               else os.cpu_count() or 1, 4)
+_POOL: list = []
+_POOL_LOCK = threading.Lock()
+
+
+def _pool() -> ThreadPoolExecutor | None:
+    """Threads for the chunks of a large file: numpy lets go of the GIL in its loops over a
+    chunk, so the chunks of one file parse on every core (None on a single core)."""
+    if _WORKERS < 2:
+        return None
+    with _POOL_LOCK:
+        if not _POOL:
+            _POOL.append(ThreadPoolExecutor(_WORKERS, thread_name_prefix="xfile-numbers"))
+        return _POOL[0]
 
 
 def _fast_chunk(pieces: list):

@@ -15,7 +15,7 @@ line:column for text or keeps it as a byte offset for binary.
 """
 from __future__ import annotations
 
-from .errors import Position, XFileError
+from .errors import LineIndex, Position, XFileError
 
 NAME, STRING, GUID, NUMBERS = 1, 2, 5, 6
 OBRACE, CBRACE, OBRACKET, CBRACKET, DOT, COMMA, SEMICOLON, TEMPLATE = 10, 11, 14, 15, 18, 19, 20, 31
@@ -53,8 +53,8 @@ def describe(token) -> str:
 class TokenStream:
     """Tokens plus what is needed to name places in the source.
 
-    ``text`` is the file's bytes for the text format (line:column positions are counted on
-    demand, incrementally, since the parser asks in increasing order) and None for binary.
+    ``text`` is the file's bytes for the text format (line:column worked out only for the
+    positions a message prints) and None for binary.
     ``locate`` maps (token index, value index) to the byte offset of one value of a NUMBERS token.
     """
 
@@ -66,19 +66,10 @@ class TokenStream:
         self.locate = locate
         self.text = text
         self.inflated = inflated
-        self._line_at = (0, 1)  # (offset, line number there)
+        self._lines = LineIndex(text) if text is not None else None
 
     def position(self, offset: int) -> Position:
-        if self.text is None:
-            return Position(offset, inflated=self.inflated)
-        last, line = self._line_at
-        if offset >= last:
-            line += self.text.count(b"\n", last, offset)
-        else:
-            line = self.text.count(b"\n", 0, offset) + 1
-        self._line_at = (offset, line)
-        column = offset - self.text.rfind(b"\n", 0, offset)
-        return Position(offset, line, column, self.inflated)
+        return Position(offset, inflated=self.inflated, lines=self._lines)
 
     def error(self, offset: int, message: str) -> XFileError:
         return XFileError(self.source, self.position(offset), message)

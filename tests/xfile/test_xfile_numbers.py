@@ -4,6 +4,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from xframe.xfile.numbers import BadNumber, parse_runs
@@ -76,6 +77,7 @@ def test_a_chunk_the_fast_path_declines_leaves_the_others_to_it(monkeypatch):
     from xframe.xfile import numbers
 
     monkeypatch.setattr(numbers, "CHUNK_BYTES", 16)
+    monkeypatch.setattr(numbers, "_WORKERS", 1)  # chunks of exactly CHUNK_BYTES, in order
     declined = []
     fast = numbers._fast_chunk
     monkeypatch.setattr(numbers, "_fast_chunk",
@@ -88,3 +90,22 @@ def test_a_chunk_the_fast_path_declines_leaves_the_others_to_it(monkeypatch):
     # chunks of 16 bytes: the exponent's and the 18 characters' are declined, the last is not
     assert [b"|".join(map(bytes, p)) for p in declined] == [b"1.5;2.25;|3e2;4;",
                                                             b"-123456789.1234567"]
+
+
+@pytest.mark.parametrize("workers", [2, 3])
+def test_chunks_parsed_on_threads_give_what_one_thread_gives(monkeypatch, workers):
+    from xframe.xfile import numbers
+
+    rng = np.random.default_rng(7)
+    runs = [";".join(f"{v:.6f}" for v in rng.normal(0, 100, n)).encode() + b";,"
+            for n in rng.integers(1, 400, 60)]
+    runs[17] = b"1e3;2.5E-2;" + runs[17]  # a chunk the fast path declines, among threaded ones
+    monkeypatch.setattr(numbers, "CHUNK_BYTES", 4096)
+    monkeypatch.setattr(numbers, "_WORKERS", 1)
+    one = parse_runs(runs)
+    monkeypatch.setattr(numbers, "_WORKERS", workers)
+    monkeypatch.setattr(numbers, "_POOL", [])
+    threaded = parse_runs(runs)
+    assert len(numbers._POOL) == 1  # the pool really ran them
+    assert all(np.array_equal(a, b) for a, b in zip(one, threaded, strict=True))
+    assert [len(a) for a in one] == [len(r.split(b";")) - 1 for r in runs]
