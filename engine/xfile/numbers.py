@@ -38,7 +38,8 @@ _RAISES = np.lib.NumpyVersion(np.__version__) >= "2.0.0"  # fromstring raises on
 _WORD = re.compile(rb"[^\s,;]+")
 _CUT = re.compile(rb"[\s,;]")
 CHUNK_BYTES = 1 << 20
-MIN_CHUNK_BYTES = 1 << 18
+SMALL_CHUNK_BYTES = 1 << 18
+THREADED_BYTES = 4 << 20
 _PAD = b" " * 16  # before a chunk: every 16-byte window ending at a number lies inside it
 _MAX_LANES = 15  # digits and point: m = digits (x10 with a point) stays below 10**15 < 2**53
 
@@ -118,12 +119,12 @@ def _chunks(runs: list, limit: int = CHUNK_BYTES):
 def _fast(runs: list):
     pieces: list[list[np.ndarray]] = [[] for _ in runs]
     total = sum(len(run) + 1 for run in runs)
-    # about four chunks a thread, of 256 KiB to 1 MiB: small enough that a small file's
-    # temporaries are reused chunk after chunk instead of faulted in fresh each time (glibc
-    # trims a freed heap top larger than twice its biggest block), large enough that the
-    # Python work per chunk stays a few percent
-    limit = min(CHUNK_BYTES, max(MIN_CHUNK_BYTES, total // (4 * _WORKERS)))
-    pool = _pool() if total > limit else None
+    # A file of a few MB parses on one thread in chunks of 256 KiB: its temporaries are then
+    # reused chunk after chunk instead of faulted in fresh (glibc trims a freed heap top
+    # larger than twice its biggest block), and waking threads would cost more than they
+    # save. A larger one parses in chunks of 1 MiB on a thread per core.
+    pool = _pool() if total >= THREADED_BYTES else None
+    limit = CHUNK_BYTES if pool is not None else min(CHUNK_BYTES, SMALL_CHUNK_BYTES)
     chunks = list(_chunks(runs, limit))
     done = pool.map(_chunk_values, chunks) if pool else map(_chunk_values, chunks)
     for chunk, values in zip(chunks, done):

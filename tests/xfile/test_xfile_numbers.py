@@ -101,6 +101,7 @@ def test_chunks_parsed_on_threads_give_what_one_thread_gives(monkeypatch, worker
             for n in rng.integers(1, 400, 60)]
     runs[17] = b"1e3;2.5E-2;" + runs[17]  # a chunk the fast path declines, among threaded ones
     monkeypatch.setattr(numbers, "CHUNK_BYTES", 4096)
+    monkeypatch.setattr(numbers, "THREADED_BYTES", 8192)
     monkeypatch.setattr(numbers, "_WORKERS", 1)
     one = parse_runs(runs)
     monkeypatch.setattr(numbers, "_WORKERS", workers)
