@@ -161,7 +161,7 @@ def _pool() -> ThreadPoolExecutor | None:
 
 def _fast_chunk(pieces: list):
     """float64 arrays of the pieces, or None when one holds anything but plain decimals."""
-    text = _PAD + b" ".join(pieces) + b" "
+    text = b" ".join([_PAD[1:], *pieces, b""])  # the pad, each piece and a space: one copy
     raw = np.frombuffer(text, np.uint8)
     mask = raw > 0x2C  # - . 0-9 ; E e
     other = np.empty(len(raw), bool)  # one buffer for the other byte masks
