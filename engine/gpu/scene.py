@@ -60,6 +60,13 @@ def material_record(mat: Material, out: np.ndarray | None = None) -> np.ndarray:
     return data
 
 
+def plain_stage(mat: Material) -> bool:
+    """Texture stage 0 samples the 2D texture at the stage's output as it is (not projected, no
+    cube map, no flipbook): MeshPass draws it with forward.wgsl's STAGE_PLAIN variant."""
+    return (not texgen.parse_flags(mat.texture_transform_flags)[1] and mat.cube is None
+            and mat.flipbook_frames <= 1)
+
+
 class Geometry:
     """The scene's rigid meshes in one vertex buffer and one index buffer; `ranges[mesh]` is
     (first_index, index_count, base_vertex), or None for a mesh drawn only skinned."""
@@ -109,7 +116,8 @@ class SceneGpu:
         self.materials = np.zeros(max(1, len(scene.materials)), layouts.MATERIAL)
         for k, mat in enumerate(scene.materials):
             material_record(mat, self.materials[k])
-        self.bindings_version = 0  # +1 whenever a material's texture group changes
+        self.plain = [plain_stage(mat) for mat in scene.materials]  # per material
+        self.bindings_version = 0  # +1 whenever a material's texture group or plain_stage changes
         # how the frame keeps depth (D3DRS_ZENABLE, xframe.depth): every view of it projects so
         self.zbuffer = D3DZB.TRUE
         self._build(ctx)
@@ -236,8 +244,12 @@ class SceneGpu:
     def update_material(self, index: int) -> None:
         """Push an edited material's colours (the run-time editor, animated materials):
         one row written into the table."""
-        row = material_record(self.scene.materials[index], self.materials[index])
+        mat = self.scene.materials[index]
+        row = material_record(mat, self.materials[index])
         self.ctx.queue.write_buffer(self.material_buffer, index * layouts.MATERIAL.itemsize, row)
+        if plain_stage(mat) != self.plain[index]:  # the draws change pipeline variant
+            self.plain[index] = not self.plain[index]
+            self.bindings_version += 1
 
     def set_material(self, index: int, material: Material) -> None:
         """Replace a material (an edit, or one loaded from a material file). Colours are a table
@@ -252,6 +264,8 @@ class SceneGpu:
     def set_object_material(self, slot: int, material: int) -> None:
         """Draw object `slot` with another row of the material table (the viewer's highlight):
         one u32 written, kept on the CPU side for a device rebuild."""
+        if self.plain[self.object_materials[slot]] != self.plain[material]:
+            self.bindings_version += 1  # the slot's draw changes pipeline variant
         self.object_materials[slot] = material
         self.ctx.queue.write_buffer(self.object_material_buffer, slot * 4, self.object_materials[slot:slot + 1])
 

@@ -59,20 +59,25 @@ class MeshPass:
         scene_gpu.ctx.on_rebuild(self)
 
     def commands(self) -> list[tuple]:
-        """The draw loop as flat commands, (texture group or -1 for no change, first index,
-        index count, base vertex, object slot), sorted by texture group, then mesh, then slot;
-        made again when a material's texture group changes (a render target bound, an edit)."""
+        """The draw loop as flat commands, (pipeline variant or -1 for no change, texture group
+        or -1 for no change, first index, index count, base vertex, object slot), sorted by
+        variant (1 plain stage, 0 the general one: the material the slot draws with), texture
+        group, mesh, then slot; made again when a material's texture group or variant changes
+        (a render target bound, an edit)."""
         sg = self.sg
         version = (sg.bindings_version, self.state.SRGBTEXTURE)
         if self._cmds_version != version:
             ranges, groups = sg.geometry.ranges, sg.groups(self.state.SRGBTEXTURE)
-            keyed = sorted((sg.texture_of[mat], mesh, slot) for mat, mesh, slot in self.draws
+            keyed = sorted((0 if sg.plain[sg.object_materials[slot]] else 1, sg.texture_of[mat], mesh, slot)
+                           for mat, mesh, slot in self.draws
                            if ranges[mesh] is not None and ranges[mesh][1] and groups[sg.texture_of[mat]] is not None)
-            cmds, bound = [], None
-            for group, mesh, slot in keyed:
+            cmds, bound, variant = [], None, None
+            for general, group, mesh, slot in keyed:
                 first, count, base = ranges[mesh]
-                cmds.append((group if group != bound else -1, first, count, base, slot))
-                bound = group
+                kind = 1 - general  # 1 plain, 0 general
+                cmds.append((kind if kind != variant else -1, group if group != bound else -1,
+                             first, count, base, slot))
+                bound, variant = group, kind
             self._cmds, self._cmds_version = cmds, version
         return self._cmds
 
@@ -97,11 +102,14 @@ class MeshPass:
         self.state = state
         self._dynamic = renderstate.dynamic_state(state)
 
-    def pipeline(self):
+    def pipeline(self, plain: bool = False):
+        """The pass's pipeline; `plain`: its STAGE_PLAIN twin, for materials whose texture stage
+        needs none of the general path (xframe.gpu.scene.plain_stage)."""
         ctx, sg = self.sg.ctx, self.sg
-        defines = forward_defines(self.state) | dict.fromkeys(self.variant, 1)
+        variant = self.variant + (("STAGE_PLAIN",) if plain else ())
+        defines = forward_defines(self.state) | dict.fromkeys(variant, 1)
         return state_pipeline(
-            ctx, ("forward", self.variant), lambda: ctx.shaders.get(SHADER, defines), self.state,
+            ctx, ("forward", variant), lambda: ctx.shaders.get(SHADER, defines), self.state,
             self.color_format, self.depth_format, self.sample_count,
             [sg.frame_layout, sg.texture_layout, ctx.pipelines.bind_group_layout("render-params", RENDER_ENTRIES)],
             [layouts.VERTEX_LAYOUT], label="forward")
@@ -136,16 +144,21 @@ class MeshPass:
 
     def encode(self, rpass, view: ViewUniforms) -> None:
         """The draw loop (into a render pass or a bundle encoder): one vertex and index buffer
-        for every mesh, group 1 set where the texture changes, one draw_indexed a draw."""
+        for every mesh, the pipeline set where the variant changes (bound groups stay: the
+        variants share their layout), group 1 where the texture changes, one draw_indexed a
+        draw."""
         sg = self.sg
         cmds = self.commands()
-        rpass.set_pipeline(self.pipeline())
+        if not cmds:  # the first command sets the pipeline otherwise
+            rpass.set_pipeline(self.pipeline())
         rpass.set_bind_group(layouts.GROUP_FRAME, view.group)
         rpass.set_bind_group(layouts.GROUP_RENDER, self._params_group)
         rpass.set_vertex_buffer(0, sg.geometry.vertex_buffer)
         rpass.set_index_buffer(sg.geometry.index_buffer, wgpu.IndexFormat.uint32)
         groups = sg.groups(self.state.SRGBTEXTURE)
-        for group, first, count, base, slot in cmds:
+        for kind, group, first, count, base, slot in cmds:
+            if kind >= 0:
+                rpass.set_pipeline(self.pipeline(plain=kind == 1))
             if group >= 0:
                 rpass.set_bind_group(layouts.GROUP_TEXTURE, groups[group])
             rpass.draw_indexed(count, 1, first, base, slot)

@@ -60,15 +60,15 @@ class SkinnedMeshPass(MeshPass):
         self.crowds = list({id(d.mesh.crowd): d.mesh.crowd for d in self.characters}.values())
         super().__init__(scene_gpu, color_format, depth_format, sample_count, state=state, draws=())
 
-    def pipeline(self):
+    def pipeline(self, plain: bool = False):
         if self.method is not SkinMethod.VERTEX_SHADER:
-            return super().pipeline()
+            return super().pipeline(plain)
         ctx, sg = self.sg.ctx, self.sg
         groups = {layouts.GROUP_FRAME: sg.frame_layout, layouts.GROUP_TEXTURE: sg.texture_layout,
                   layouts.GROUP_RENDER: ctx.pipelines.bind_group_layout("render-params", RENDER_ENTRIES),
                   layouts.GROUP_SKIN: ctx.pipelines.bind_group_layout("skin-palette", PALETTE_ENTRIES)}
-        defines = forward_defines(self.state) | {"SKINNED": 1}
-        return state_pipeline(ctx, ("forward-skinned",), lambda: ctx.shaders.get(SHADER, defines), self.state,
+        defines = forward_defines(self.state) | {"SKINNED": 1} | ({"STAGE_PLAIN": 1} if plain else {})
+        return state_pipeline(ctx, ("forward-skinned", plain), lambda: ctx.shaders.get(SHADER, defines), self.state,
                               self.color_format, self.depth_format, self.sample_count, padded_layouts(ctx, groups),
                               [layouts.VERTEX_LAYOUT, layouts.SKIN_VERTEX_LAYOUT], label="forward-skinned")
 
@@ -78,13 +78,20 @@ class SkinnedMeshPass(MeshPass):
             dispatch_all(cpass, self.crowds)
 
     def encode(self, rpass, view: ViewUniforms) -> None:
-        """The draw loop (into a render pass or a bundle encoder), one draw per character."""
+        """The draw loop (into a render pass or a bundle encoder), one draw per character, those
+        of a plain texture stage (MeshPass.pipeline) first."""
         skin_in_vs = self.method is SkinMethod.VERTEX_SHADER
-        rpass.set_pipeline(self.pipeline())
+        sg, bound, kind = self.sg, None, None
+        if not self.characters:
+            rpass.set_pipeline(self.pipeline())
         rpass.set_bind_group(layouts.GROUP_FRAME, view.group)
         rpass.set_bind_group(layouts.GROUP_RENDER, self._params_group)
-        sg, bound = self.sg, None
-        for d in sorted(self.characters, key=lambda d: sg.texture_of[d.material]):
+        for d in sorted(self.characters, key=lambda d: (not sg.plain[sg.object_materials[d.object]],
+                                                        sg.texture_of[d.material])):
+            plain = sg.plain[sg.object_materials[d.object]]
+            if plain is not kind:
+                rpass.set_pipeline(self.pipeline(plain))
+                kind = plain
             group = sg.groups(self.state.SRGBTEXTURE)[sg.texture_of[d.material]]
             if group is None:  # a render target not made yet
                 continue

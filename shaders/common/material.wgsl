@@ -95,6 +95,12 @@ fn sample_material(t: vec2f, flipbook: vec2f, dx: vec2f, dy: vec2f) -> vec4f {
 // The material's texel: its cube map along the stage's three coordinates, or its 2D texture
 // at the first two. Derivatives first, in uniform control flow.
 fn sample_stage(t: vec4f, stage: vec4f) -> vec4f {
+#ifdef STAGE_PLAIN
+  // the common stage (a 2D texture, not projected, no flipbook; xframe.gpu.scene.plain_stage)
+  // in a pipeline of its own: implicit derivatives instead of the general path's explicit ones
+  // (static.x's forward pass ~14 % faster on lavapipe, in-process A/B)
+  return textureSample(diffuse_map, diffuse_sampler, t.xy);
+#else
   let flags = u32(stage.w);
   let c = stage_lookup(t, u32(stage.z), (flags & 1u) != 0u);
   let dx = dpdx(c);
@@ -103,4 +109,5 @@ fn sample_stage(t: vec4f, stage: vec4f) -> vec4f {
     return textureSampleGrad(env_map, diffuse_sampler, c, dx, dy);
   }
   return sample_material(c.xy, stage.xy, dx.xy, dy.xy);
+#endif
 }

@@ -66,3 +66,27 @@ def test_material_file_round_trip_and_bad_file(gpu, setup, tmp_path):
     with pytest.raises(MaterialFileError, match=r"demo.materials.json:\d+:\d+"):
         load_materials(path, "demo-yard", scene.materials[:4])
     assert scene.materials == current  # a bad file leaves the current materials as they were
+
+
+def effective_kinds(drawer) -> dict[int, int]:
+    """object slot -> pipeline variant its draw runs with (1 plain texture stage, 0 general)."""
+    out, kind = {}, None
+    for k, *_, slot in drawer.commands():
+        kind = k if k >= 0 else kind
+        out[slot] = kind
+    return out
+
+
+def test_a_material_made_a_flipbook_leaves_the_plain_stage_pipeline(gpu, setup):
+    scene, r, frame = setup
+    slots = [i for i, inst in enumerate(scene.instances) if inst.material == 1]  # the crate
+    drawers = [layer.drawer for layer in r.layers if hasattr(layer.drawer, "commands")
+               and any(s in effective_kinds(layer.drawer) for s in slots)]
+    before = frame()
+    assert drawers and all(effective_kinds(d)[s] == 1 for d in drawers for s in slots)
+    r.scene_gpu.set_material(1, replace(scene.materials[1], flipbook_frames=2))
+    after = frame()
+    assert all(effective_kinds(d)[s] == 0 for d in drawers for s in slots)
+    assert np.mean(np.any(before != after, axis=2)) > 0.002  # the crate shows one frame, stretched
+    r.scene_gpu.set_material(1, replace(scene.materials[1], flipbook_frames=1))
+    assert np.array_equal(frame(), before)  # and back: the plain pipeline's pixels again

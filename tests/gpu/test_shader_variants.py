@@ -42,6 +42,8 @@ def test_every_pipeline_a_scene_can_use_compiles(gpu, scene, samples):
         r.set_state(r.base_state.set(**changed(state)))
         for d in drawers(r):
             made.add(id(d.pipeline()))
+            if hasattr(d, "commands"):  # mesh passes: the plain texture stage's twin too
+                made.add(id(d.pipeline(plain=True)))
         r.set_state(r.base_state.set(**changed(state), **gamma_space))
         for d in drawers(r):
             made.add(id(d.pipeline()))  # raises on a shader or pipeline that does not compile
