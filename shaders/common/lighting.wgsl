@@ -1,5 +1,7 @@
-// Direct3D 9 fixed-function lighting, one directional light, in linear space. .x materials have
-// no ambient colour; as the SDK's loaders do, the material's ambient is its diffuse:
+// Direct3D 9 fixed-function lighting, one directional light, in linear space, per vertex: the
+// forward pass interpolates the results (D3DSHADE_GOURAUD), as the fixed-function pipeline
+// does. .x materials have no ambient colour; as the SDK's loaders do, the material's ambient is
+// its diffuse:
 //   diffuse  = saturate(emissive + diffuse * (ambient + light * max(N.L, 0)))
 //   specular = saturate(specular * light * max(N.H, 0)^power)   only where power > 0 and N.L > 0
 // then stage 0 (COLOROP MODULATE) multiplies the diffuse by the texture, and the specular is

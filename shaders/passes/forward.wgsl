@@ -17,15 +17,14 @@
 struct VsOut {
   @builtin(position) clip: vec4f,
   @location(0) world_pos: vec3f,
-  @location(1) normal: vec3f,
+  // Direct3D 9's vertex colours: lighting is per vertex and Gouraud-interpolated, as the
+  // fixed-function pipeline does it (lighting.wgsl); diffuse clamped, with the material's alpha
+  @location(1) diffuse: vec4f,
   @location(2) tc: vec4f,  // texture stage 0's output (material.wgsl's stage_coords)
-  // the object slot's material (engine/gpu/scene.py's material_record), read once per vertex
-  @location(3) @interpolate(flat) diffuse: vec4f,
-  @location(4) @interpolate(flat) specular: vec4f,  // rgb, power
-  @location(5) @interpolate(flat) emissive: vec4f,  // rgb, lit flag
-  @location(6) @interpolate(flat) stage: vec4f,  // frames, frame shown, count, flags (stage_of)
+  @location(3) specular: vec3f,  // added after the texture stage (unlit: the emissive)
+  @location(4) @interpolate(flat) stage: vec4f,  // frames, frame shown, count, flags (stage_of)
 #ifdef FOG_VERTEX
-  @location(7) fog: f32,  // D3D9 vertex fog: the factor at the vertices, interpolated
+  @location(5) fog: f32,  // D3D9 vertex fog: the factor at the vertices, interpolated
 #endif
 };
 
@@ -79,15 +78,22 @@ fn vs_main(@location(0) pos: vec3f, @location(1) normal: vec3f, @location(2) uv:
   out.clip = frame.view_proj * wp;
   out.world_pos = wp.xyz;
 #ifdef BILLBOARD
-  out.normal = n;
+  let world_normal = n;
 #else
-  out.normal = normal_matrix(o.world) * n;
+  let world_normal = normal_matrix(o.world) * n;
 #endif
   let mi = object_materials[obj];
-  out.tc = stage_coords(mi, uv, wp.xyz, out.normal);
-  out.diffuse = materials[mi].diffuse;
-  out.specular = materials[mi].specular;
-  out.emissive = materials[mi].emissive;
+  out.tc = stage_coords(mi, uv, wp.xyz, world_normal);
+  let diffuse = materials[mi].diffuse;
+  let emissive = materials[mi].emissive;
+  if (emissive.w > 0.5) {  // lit
+    let lit = light_material(diffuse.rgb, materials[mi].specular, emissive.rgb, normalize(world_normal), wp.xyz);
+    out.diffuse = vec4f(lit.diffuse, diffuse.a);
+    out.specular = lit.specular;
+  } else {
+    out.diffuse = diffuse;
+    out.specular = emissive.rgb;
+  }
   out.stage = stage_of(mi);
 #ifdef FOG_VERTEX
   out.fog = fog_factor(fog_distance((frame.view * wp).xyz));
@@ -122,13 +128,7 @@ fn fs_main(in: VsOut) -> FsOut {
   let tex = sample_stage(in.tc, in.stage);
   let alpha = in.diffuse.a * tex.a;
   alpha_test(alpha);
-  var rgb: vec3f;
-  if (in.emissive.w > 0.5) {  // lit
-    let lit = light_material(in.diffuse.rgb, in.specular, in.emissive.rgb, normalize(in.normal), in.world_pos);
-    rgb = lit.diffuse * tex.rgb + lit.specular;
-  } else {
-    rgb = in.diffuse.rgb * tex.rgb + in.emissive.rgb;
-  }
+  var rgb = in.diffuse.rgb * tex.rgb + in.specular;  // COLOROP MODULATE, then the specular add
 #ifdef FOG
 #ifdef FOG_VERTEX
   rgb = apply_fog(rgb, in.fog);

@@ -1,4 +1,5 @@
-"""Fixed-function lighting as Direct3D 9 computes it, checked on pixels against the formula:
+"""Fixed-function lighting as Direct3D 9 computes it, per vertex, checked on pixels against the
+formula:
     diffuse  = saturate(emissive + Cd * (ambient + light * N.L))      (material ambient = Cd)
     colour   = diffuse * texture + specular                           (COLOROP MODULATE, then
                                                                        the specular add)
@@ -63,12 +64,24 @@ def test_emissive_is_modulated_by_the_texture_not_added_after_it(gpu):
     assert np.all(np.abs(got - added_after) > 20)  # what the renderer drew before
 
 
+def vertex_specular(p, eye, light_dir, power) -> float:
+    """max(N.H, 0)^power at a vertex of the quad (normal -z), local viewer (D3DRS_LOCALVIEWER)."""
+    n, to_light = np.array([0.0, 0.0, -1.0]), -np.asarray(light_dir, float)
+    v = np.subtract(eye, p) / np.linalg.norm(np.subtract(eye, p))
+    h = (to_light + v) / np.linalg.norm(to_light + v)
+    return max(float(n @ h), 0.0) ** power
+
+
 def test_specular_only_with_a_positive_power_and_added_after_the_texture(gpu):
     light = Light(direction=(0.0, 0.0, 1.0), color=(1.0, 1.0, 1.0), ambient=(0.0, 0.0, 0.0))  # N.L = 1
     tex = Texture("dark", np.full((4, 4, 4), (0, 0, 0, 255), np.uint8))  # black: only specular shows
     shiny = Material("m", diffuse=(1, 1, 1, 1), specular=(0.5, 0.25, 0.125), power=8.0, texture=tex)
-    # the eye is on the normal through the centre, the light along it: N.H = 1 there
-    assert np.abs(render_centre(gpu, shiny, light) - np.round(np.array([0.5, 0.25, 0.125]) * 255)).max() <= 1
+    # lit per vertex and interpolated, as D3D9 does: the centre lies on the diagonal from
+    # corner (-1, -1) to (1, 1), halfway, where N.H is that of the corners (eye at z = -2)
+    spec = [vertex_specular((x, y, 0.0), (0.0, 0.0, -2.0), (0.0, 0.0, 1.0), 8.0) for x, y in ((-1, -1), (1, 1))]
+    want = np.round(np.array([0.5, 0.25, 0.125]) * np.mean(spec) * 255)
+    assert np.abs(render_centre(gpu, shiny, light) - want).max() <= 1
+    assert np.mean(spec) < 0.75  # not the per-pixel N.H = 1 at the centre
     dull = Material("m", diffuse=(1, 1, 1, 1), specular=(0.5, 0.25, 0.125), power=0.0, texture=tex)
     assert render_centre(gpu, dull, light).tolist() == [0, 0, 0]
 

@@ -74,7 +74,10 @@ def test_the_lake_moves_and_the_land_does_not(gpu):
 
     a = render_scene("terrain", 160, 90, t=0.0, ctx=gpu)[..., :3].astype(int)
     b = render_scene("terrain", 160, 90, t=0.35, ctx=gpu)[..., :3].astype(int)
-    water = (a[..., 0] < 90) & (a[..., 2] > a[..., 0] + 40) & (a[..., 2] > a[..., 1] - 10)  # not grass or sky
+    below_sky = np.arange(90)[:, None] > 30
+    # bluish, not grass or sand (the specular highlight, interpolated from the lake's vertices,
+    # lifts its red above 90 in places)
+    water = (a[..., 2] > a[..., 0] + 40) & (a[..., 2] > a[..., 1] - 10) & below_sky
     changed = np.abs(a - b).max(axis=-1) > 4  # far away the ripples are mip-averaged: small changes
     assert water.sum() > 50 and changed[water].mean() > 0.25
-    assert not changed[~water & (np.arange(90)[:, None] > 30)].any()  # the ground and trees stay
+    assert not changed[~water & below_sky].any()  # the ground and trees stay
