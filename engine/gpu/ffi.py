@@ -10,9 +10,10 @@ string with pycparser, and to do that it re-declares every typedef it knows firs
 wgpu.h's ~440 typedefs that is ~35 ms a type name, and a first frame of the demo meets about 80
 of them (2.8 s of a 3.5 s `xframe capture demo`). The strings are almost all of three shapes,
 `NAME`, `NAME *` and `NAME[]`, where NAME is a typedef cffi has already parsed from the header
-or one of C's primitive types: for those the type is built here from that declaration, exactly as cffi's parser would build
-it (tests/gpu/test_typeparse.py compares the two for every typedef); anything else goes to
-cffi's own parser.
+or one of C's primitive types, and callbacks' function types are lists of those: for these the
+type is built here from the declarations, exactly as cffi's parser would build it
+(tests/gpu/test_ffi.py compares the two for every typedef and every callback wgpu-py declares);
+anything else goes to cffi's own parser.
 """
 from __future__ import annotations
 
@@ -67,11 +68,19 @@ def _cached_cdef():
         store(path, {name: getattr(self, name) for name in _CACHE_STATE})
         return result
 
+    real_type = cparser.Parser.parse_type_and_quals
+
+    def parse_type_and_quals(self, cdecl):  # the callback wgpu-py's _ffi.py declares on import
+        found = _fast_type(self, cdecl)
+        return real_type(self, cdecl) if found is None else found
+
     cparser.Parser.parse = parse
+    cparser.Parser.parse_type_and_quals = parse_type_and_quals
     try:
         yield
     finally:
         cparser.Parser.parse = real_parse
+        cparser.Parser.parse_type_and_quals = real_type
 
 
 def store(path: Path, state: dict) -> None:
@@ -101,6 +110,59 @@ def load_wgpu_ffi():
     return ffi
 
 _SIMPLE = re.compile(r"^\s*([A-Za-z_]\w*)\s*(\*|\[\s*\])?\s*$")
+# a callback's type, as wgpu-py writes them: "void(WGPURequestDeviceStatus, WGPUDevice,
+# WGPUStringView, void *, void *)", arguments NAME, NAME *, NAME const *
+_FUNCTION = re.compile(r"^\s*([A-Za-z_]\w*)\s*\(([^()]*)\)\s*$")
+_ARGUMENT = re.compile(r"^\s*([A-Za-z_]\w*)\s*(const\s*)?(\*)?\s*$")
+
+
+def _fast_type(parser, cdecl):
+    """(type, quals) for the shapes above as cffi's parser builds them, or None for cffi."""
+    from cffi import model
+
+    if not isinstance(cdecl, str):
+        return None
+    m = _SIMPLE.match(cdecl)
+    if m is not None:
+        decl = _named(parser, m.group(1))
+        if decl is None:
+            return None
+        tp, quals = decl
+        if m.group(2) is None:
+            return tp, quals
+        if m.group(2) == "*":
+            return parser._get_type_pointer(tp, quals), 0
+        return model.ArrayType(tp, None), quals
+    f = _FUNCTION.match(cdecl)
+    if f is None or "..." in f.group(2):
+        return None
+    result = _named(parser, f.group(1))
+    args = []
+    for text in f.group(2).split(",") if f.group(2).strip() else []:
+        a = _ARGUMENT.match(text)
+        decl = _named(parser, a.group(1)) if a else None
+        if decl is None or (a.group(2) and not a.group(3)):
+            return None
+        tp, quals = decl
+        if a.group(3):  # cffi's parser: the const belongs to the pointed-to type
+            tp = parser._get_type_pointer(tp, quals | (model.Q_CONST if a.group(2) else 0))
+        elif tp is model.void_type:
+            return None  # "(void)": no arguments, not one
+        args.append(tp)
+    if result is None:
+        return None
+    return model.RawFunctionType(tuple(args), result[0], False, None), 0
+
+
+def _named(parser, name: str):
+    from cffi import model
+
+    if name == "void":
+        return model.void_type, 0
+    decl = parser._declarations.get("typedef " + name)
+    if decl is None and name in model.PrimitiveType.ALL_PRIMITIVE_TYPES:  # uint8_t, char ...
+        decl = model.PrimitiveType(name), 0
+    return decl
 
 
 def install(ffi) -> bool:
@@ -111,29 +173,17 @@ def install(ffi) -> bool:
         from cffi import model
 
         slow = parser.parse_type_and_quals
-        declarations = parser._declarations
-        pointer = parser._get_type_pointer
+        needed = (parser._declarations, parser._get_type_pointer, model.RawFunctionType, model.void_type)
     except (AttributeError, ImportError):
         log.info("cffi's parser is not the one expected: wgpu-py's type names are parsed as usual")
         return False
     if getattr(slow, "_xframe_fast", False):
         return True
-
-    primitives = model.PrimitiveType.ALL_PRIMITIVE_TYPES
+    del needed  # only looked up: present in the cffi this was written against
 
     def parse_type_and_quals(cdecl):
-        m = _SIMPLE.match(cdecl) if isinstance(cdecl, str) else None
-        decl = declarations.get("typedef " + m.group(1)) if m else None
-        if decl is None and m and m.group(1) in primitives:  # uint8_t, char, intptr_t ...
-            decl = model.PrimitiveType(m.group(1)), 0
-        if decl is None:
-            return slow(cdecl)
-        tp, quals = decl
-        if m.group(2) is None:
-            return tp, quals
-        if m.group(2) == "*":
-            return pointer(tp, quals), 0
-        return model.ArrayType(tp, None), quals
+        found = _fast_type(parser, cdecl)
+        return slow(cdecl) if found is None else found
 
     parse_type_and_quals._xframe_fast = True
     parse_type_and_quals.slow = slow

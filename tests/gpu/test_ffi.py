@@ -93,3 +93,31 @@ def test_a_corrupt_cache_file_means_parsing_again(tmp_path, monkeypatch):
         again.cdef(header)
     assert "typedef WGPUColor" in again._parser._declarations
     assert path.read_bytes() != b"not a pickle"  # and the cache is written anew
+
+
+# every callback type wgpu-py declares (its _api.py and _ffi.py), and a few shapes around them
+CALLBACKS = [
+    "void(WGPURequestAdapterStatus, WGPUAdapter, WGPUStringView, void *, void *)",
+    "void(WGPUDevice const *, WGPUDeviceLostReason, WGPUStringView, void *, void *)",
+    "void(WGPUDevice const *, WGPUErrorType, WGPUStringView, void *, void *)",
+    "void(WGPURequestDeviceStatus, WGPUDevice, WGPUStringView, void *, void *)",
+    "void(WGPUCreatePipelineAsyncStatus, WGPUComputePipeline, char *, void *, void *)",
+    "void(WGPUCreatePipelineAsyncStatus, WGPURenderPipeline, WGPUStringView, void *, void *)",
+    "void(WGPUMapAsyncStatus, WGPUStringView, void *, void *)",
+    "void(WGPUQueueWorkDoneStatus, void *, void *)",
+    "void(WGPULogLevel, WGPUStringView, void *)",
+    "int(void *)", "uint32_t(WGPUColor *, float)", "void()",
+]
+
+
+@pytest.mark.parametrize("cdecl", CALLBACKS)
+def test_callback_types_parse_as_cffi_parses_them(cdecl):
+    assert parser.parse_type_and_quals(cdecl) == parser.parse_type_and_quals.slow(cdecl)
+
+
+@pytest.mark.parametrize("cdecl", ["void(void)", "void(int, ...)", "void(WGPUColor const)",
+                                   "void(NoSuchType_xframe)"])
+def test_other_function_types_go_to_cffi(cdecl):
+    from xframe.gpu.ffi import _fast_type
+
+    assert _fast_type(parser, cdecl) is None
