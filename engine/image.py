@@ -50,7 +50,8 @@ def _os_error(path: Path, exc: OSError) -> OutputError:
 
 
 def _save_png(f, pixels: np.ndarray) -> None:
-    Image.fromarray(np.ascontiguousarray(pixels)).save(f, format="PNG")
+    # zlib level 3: half the time of Pillow's default 6 on a 1280x720 frame, ~12 % larger
+    Image.fromarray(np.ascontiguousarray(pixels)).save(f, format="PNG", compress_level=3)
 
 
 JPEG_QUALITY = 95  # Pillow's scale; 95 is its highest before the sizes grow for nothing
