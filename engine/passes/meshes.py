@@ -84,7 +84,7 @@ class MeshPass:
     def rebuild(self, ctx) -> None:
         self._bundles.clear()
         self._params = None
-        self.set_state(self.state)
+        self.set_state(self.state)  # and forgets the old device's pipelines
 
     def set_state(self, state: RenderState) -> None:
         """Change render states (SetRenderState): validated now; uniforms rewritten in place."""
@@ -101,18 +101,23 @@ class MeshPass:
         ctx.queue.write_buffer(self._params, 0, renderstate.uniform_values(state).tobytes())
         self.state = state
         self._dynamic = renderstate.dynamic_state(state)
+        self._pipelines = {}  # plain -> pipeline under this state: no key built per frame
 
     def pipeline(self, plain: bool = False):
         """The pass's pipeline; `plain`: its STAGE_PLAIN twin, for materials whose texture stage
         needs none of the general path (xframe.gpu.scene.plain_stage)."""
+        pipe = self._pipelines.get(plain)
+        if pipe is not None:
+            return pipe
         ctx, sg = self.sg.ctx, self.sg
         variant = self.variant + (("STAGE_PLAIN",) if plain else ())
         defines = forward_defines(self.state) | dict.fromkeys(variant, 1)
-        return state_pipeline(
+        pipe = self._pipelines[plain] = state_pipeline(
             ctx, ("forward", variant), lambda: ctx.shaders.get(SHADER, defines), self.state,
             self.color_format, self.depth_format, self.sample_count,
             [sg.frame_layout, sg.texture_layout, ctx.pipelines.bind_group_layout("render-params", RENDER_ENTRIES)],
             [layouts.VERTEX_LAYOUT], label="forward")
+        return pipe
 
     def draw(self, rpass, view: ViewUniforms) -> None:
         """Replay this view's render bundle (recorded once; again only if a bind group changed).
