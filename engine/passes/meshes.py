@@ -17,11 +17,14 @@ from xframe.renderstate import RenderState
 SHADER = "passes/forward.wgsl"
 
 
-def forward_defines(state: RenderState) -> dict[str, object]:
-    """forward.wgsl's variant defines for `state` (FOG is set only when a fog mode is on)."""
+def forward_defines(state: RenderState, features=()) -> dict[str, object]:
+    """forward.wgsl's variant defines for `state` (FOG is set only when a fog mode is on;
+    CLIP_DISTANCES where user clip planes are on and the device has `clip-distances`)."""
     defines = renderstate.shader_defines(state)
     if defines.get("FOG_MODE", "none") != "none":
         defines["FOG"] = 1
+    if "CLIP_PLANES" in defines and "clip-distances" in features:
+        defines["CLIP_DISTANCES"] = 1
     return defines
 
 
@@ -111,9 +114,9 @@ class MeshPass:
             return pipe
         ctx, sg = self.sg.ctx, self.sg
         variant = self.variant + (("STAGE_PLAIN",) if plain else ())
-        defines = forward_defines(self.state) | dict.fromkeys(variant, 1)
+        defines = forward_defines(self.state, self.features) | dict.fromkeys(variant, 1)
         pipe = self._pipelines[plain] = state_pipeline(
-            ctx, ("forward", variant), lambda: ctx.shaders.get(SHADER, defines), self.state,
+            ctx, ("forward", variant, "CLIP_DISTANCES" in defines), lambda: ctx.shaders.get(SHADER, defines), self.state,
             self.color_format, self.depth_format, self.sample_count,
             [sg.frame_layout, sg.texture_layout, ctx.pipelines.bind_group_layout("render-params", RENDER_ENTRIES)],
             [layouts.VERTEX_LAYOUT], label="forward")

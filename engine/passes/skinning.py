@@ -67,8 +67,9 @@ class SkinnedMeshPass(MeshPass):
         groups = {layouts.GROUP_FRAME: sg.frame_layout, layouts.GROUP_TEXTURE: sg.texture_layout,
                   layouts.GROUP_RENDER: ctx.pipelines.bind_group_layout("render-params", RENDER_ENTRIES),
                   layouts.GROUP_SKIN: ctx.pipelines.bind_group_layout("skin-palette", PALETTE_ENTRIES)}
-        defines = forward_defines(self.state) | {"SKINNED": 1} | ({"STAGE_PLAIN": 1} if plain else {})
-        return state_pipeline(ctx, ("forward-skinned", plain), lambda: ctx.shaders.get(SHADER, defines), self.state,
+        defines = forward_defines(self.state, self.features) | {"SKINNED": 1} | ({"STAGE_PLAIN": 1} if plain else {})
+        return state_pipeline(ctx, ("forward-skinned", plain, "CLIP_DISTANCES" in defines),
+                              lambda: ctx.shaders.get(SHADER, defines), self.state,
                               self.color_format, self.depth_format, self.sample_count, padded_layouts(ctx, groups),
                               [layouts.VERTEX_LAYOUT, layouts.SKIN_VERTEX_LAYOUT], label="forward-skinned")
 

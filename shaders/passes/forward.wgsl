@@ -1,6 +1,9 @@
 // Forward pass: lit (or unlit) textured geometry, with the D3D9 render-state variants
 // ALPHA_TEST (alpha test), FOG (FOG_MODE linear/exp/exp2, FOG_VERTEX, FOG_RANGE) and CLIP_PLANES (user clip
 // planes) from xframe.renderstate.
+#ifdef CLIP_DISTANCES
+enable clip_distances;
+#endif
 #include "common/frame.wgsl"
 #include "common/material.wgsl"
 #include "common/lighting.wgsl"
@@ -26,7 +29,27 @@ struct VsOut {
 #ifdef FOG_VERTEX
   @location(5) fog: f32,  // D3D9 vertex fog: the factor at the vertices, interpolated
 #endif
+#ifdef CLIP_DISTANCES
+  @builtin(clip_distances) clip_distances: array<f32, {{CLIP_PLANES}}>,  // clip.wgsl
+#endif
 };
+
+#ifdef CLIP_DISTANCES
+// a fragment stage cannot take clip distances: VsOut's other members, kept in step with it
+struct FsIn {
+  @builtin(position) clip: vec4f,
+  @location(0) world_pos: vec3f,
+  @location(1) diffuse: vec4f,
+  @location(2) tc: vec4f,
+  @location(3) specular: vec3f,
+  @location(4) @interpolate(flat) stage: vec4f,
+#ifdef FOG_VERTEX
+  @location(5) fog: f32,
+#endif
+};
+#else
+alias FsIn = VsOut;
+#endif
 
 @vertex
 fn vs_main(@location(0) pos: vec3f, @location(1) normal: vec3f, @location(2) uv: vec2f,
@@ -98,6 +121,9 @@ fn vs_main(@location(0) pos: vec3f, @location(1) normal: vec3f, @location(2) uv:
 #ifdef FOG_VERTEX
   out.fog = fog_factor(fog_distance((frame.view * wp).xyz));
 #endif
+#ifdef CLIP_DISTANCES
+  out.clip_distances = clip_distances(wp.xyz);
+#endif
   return out;
 }
 
@@ -109,7 +135,7 @@ struct FsOut {
 };
 
 @fragment
-fn fs_main(in: VsOut) -> FsOut {
+fn fs_main(in: FsIn) -> FsOut {
   var out: FsOut;
 #ifdef DEPTH_W
   out.depth = w_buffer_depth(in.clip);

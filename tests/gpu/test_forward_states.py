@@ -131,3 +131,23 @@ def test_fillmode_needs_the_polygon_mode_features():
     parts = pipeline_descriptor_parts(state, "rgba8unorm", "depth24plus-stencil8", features=("polygon-mode-line",))
     assert parts["primitive"]["polygon_mode"] == "Line"
     assert "polygon_mode" not in pipeline_descriptor_parts(RenderState(), "rgba8unorm", "depth24plus-stencil8")["primitive"]
+
+
+def test_clip_planes_clip_triangles_where_the_device_can_and_discard_where_it_cannot(gpu, monkeypatch):
+    from xframe.passes.meshes import forward_defines
+
+    state = RenderState(CLIPPLANEENABLE=0b100, CLIPPLANES=[(0, 0, 0, 0), (0, 0, 0, 0), (1.0, 0.0, 0.0, 0.0)])
+    assert forward_defines(state, ("clip-distances",))["CLIP_DISTANCES"] == 1
+    assert "CLIP_DISTANCES" not in forward_defines(state, ())
+    assert "CLIP_DISTANCES" not in forward_defines(RenderState(), ("clip-distances",))
+    if "clip-distances" not in gpu.features:
+        pytest.skip("the adapter has no clip-distances: only the discard path runs here")
+    plain, clipped = render(gpu), render(gpu, state)
+    monkeypatch.setattr(gpu, "features", tuple(f for f in gpu.features if f != "clip-distances"))
+    made = gpu.pipelines.pipelines_created
+    discarded = render(gpu, state)
+    assert gpu.pipelines.pipelines_created > made  # the discard variant: pipelines of its own
+    cut = np.any(clipped != plain, axis=2).mean()
+    assert cut > 0.05  # the crate and the floor's left half are gone
+    # the same picture both ways: the rasteriser's clipped edge against the per-pixel test
+    assert np.any(np.abs(clipped - discarded) > 2, axis=2).mean() < 0.005
