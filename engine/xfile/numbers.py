@@ -154,9 +154,11 @@ def _pool() -> ThreadPoolExecutor | None:
     if _WORKERS < 2:
         return None
     with _POOL_LOCK:
-        if not _POOL:
-            _POOL.append(ThreadPoolExecutor(_WORKERS, thread_name_prefix="xfile-numbers"))
-        return _POOL[0]
+        # a forked child has none of its parent's threads, while the parent's pool would count
+        # them as idle and never start new ones: the child makes its own
+        if not _POOL or _POOL[0][0] != os.getpid():
+            _POOL[:] = [(os.getpid(), ThreadPoolExecutor(_WORKERS, thread_name_prefix="xfile-numbers"))]
+        return _POOL[0][1]
 
 
 def _fast_chunk(pieces: list):

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+import os
 
 import numpy as np
 import pytest
@@ -107,6 +108,36 @@ def test_chunks_parsed_on_threads_give_what_one_thread_gives(monkeypatch, worker
     monkeypatch.setattr(numbers, "_WORKERS", workers)
     monkeypatch.setattr(numbers, "_POOL", [])
     threaded = parse_runs(runs)
-    assert len(numbers._POOL) == 1  # the pool really ran them
+    assert len(numbers._POOL) == 1 and numbers._POOL[0][0] == os.getpid()  # the pool really ran them
     assert all(np.array_equal(a, b) for a, b in zip(one, threaded, strict=True))
     assert [len(a) for a in one] == [len(r.split(b";")) - 1 for r in runs]
+
+
+def _parse_in_child(runs, expected, workers, threaded_bytes):
+    from xframe.xfile import numbers
+
+    numbers._WORKERS, numbers.CHUNK_BYTES, numbers.THREADED_BYTES = workers, 4096, threaded_bytes
+    got = parse_runs(runs)
+    ok = all(np.array_equal(a, b) for a, b in zip(got, expected, strict=True))
+    os._exit(0 if ok else 3)
+
+
+def test_a_forked_child_parses_on_threads_of_its_own(monkeypatch):
+    import multiprocessing
+
+    from xframe.xfile import numbers
+
+    runs = [";".join(f"{v:.4f}" for v in np.arange(n) * 1.5).encode() + b";" for n in range(50, 400, 7)]
+    monkeypatch.setattr(numbers, "CHUNK_BYTES", 4096)
+    monkeypatch.setattr(numbers, "THREADED_BYTES", 8192)
+    monkeypatch.setattr(numbers, "_WORKERS", 2)
+    expected = parse_runs(runs)  # the parent's pool exists now, its threads idle
+    assert numbers._POOL
+    child = multiprocessing.get_context("fork").Process(
+        target=_parse_in_child, args=(runs, expected, 2, 8192))
+    child.start()
+    child.join(30)
+    if child.is_alive():
+        child.kill()
+        pytest.fail("the forked child hung on its parent's thread pool")
+    assert child.exitcode == 0
