@@ -477,9 +477,11 @@ def _rows(rig: _Rig, n: int) -> list[tuple]:
         f"({layouts.RENDER_PARAMS.itemsize} B)", n, rig.outside(lambda: (
             lambda s: q.write_buffer(rig.params, 0, renderstate.uniform_values(s).tobytes()),
             both((rig.base,), (fog,))), rig.fence))
-    stencil = rig.base.set(STENCILREF=1)
+    # states whose pipelines read both values (apply sets only what a pipeline reads)
+    reads = rig.base.set(STENCILENABLE=True, ALPHABLENDENABLE=True, SRCBLEND="BLENDFACTOR")
+    stencil = reads.set(STENCILREF=1)
     loops, deferred = rig.in_pass(lambda rp: (lambda s: renderstate.dynamic_state(s).apply(rp),
-                                              both((rig.base,), (stencil,))))
+                                              both((reads,), (stencil,))))
     add("state -> dynamic", "xframe", "dynamic_state + apply: set_stencil_reference and set_blend_constant",
         n, loops, None, deferred)
     return out

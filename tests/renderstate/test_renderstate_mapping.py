@@ -210,8 +210,14 @@ def test_dynamic_state_applies_to_a_pass():
         def set_blend_constant(self, color):
             calls.append(("blend", color))
 
-    dynamic_state(RenderState(STENCILREF=7)).apply(FakePass())
+    dynamic_state(RenderState(STENCILENABLE=True, STENCILREF=7, ALPHABLENDENABLE=True, SRCBLEND="BLENDFACTOR",
+                              DESTBLEND="INVBLENDFACTOR")).apply(FakePass())
     assert calls == [("ref", 7), ("blend", (1.0, 1.0, 1.0, 1.0))]
+    calls.clear()  # neither read by the pipeline: neither set
+    dynamic_state(RenderState(STENCILREF=7, ALPHABLENDENABLE=True, SRCBLEND="SRCALPHA")).apply(FakePass())
+    assert calls == []
+    dynamic_state(RenderState(ALPHABLENDENABLE=True, SRCBLEND="ONE", DESTBLEND="BLENDFACTOR")).apply(FakePass())
+    assert calls == [("blend", (1.0, 1.0, 1.0, 1.0))]
 
 
 def test_uniform_values():
