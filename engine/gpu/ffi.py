@@ -173,13 +173,15 @@ def install(ffi) -> bool:
         from cffi import model
 
         slow = parser.parse_type_and_quals
-        needed = (parser._declarations, parser._get_type_pointer, model.RawFunctionType, model.void_type)
+        expected = all(hasattr(parser, a) for a in ("_declarations", "_get_type_pointer")) and all(
+            hasattr(model, a) for a in ("RawFunctionType", "void_type", "ArrayType", "Q_CONST"))
     except (AttributeError, ImportError):
+        expected = False
+    if not expected:
         log.info("cffi's parser is not the one expected: wgpu-py's type names are parsed as usual")
         return False
     if getattr(slow, "_xframe_fast", False):
         return True
-    del needed  # only looked up: present in the cffi this was written against
 
     def parse_type_and_quals(cdecl):
         found = _fast_type(parser, cdecl)

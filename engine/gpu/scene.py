@@ -247,8 +247,9 @@ class SceneGpu:
         mat = self.scene.materials[index]
         row = material_record(mat, self.materials[index])
         self.ctx.queue.write_buffer(self.material_buffer, index * layouts.MATERIAL.itemsize, row)
-        if plain_stage(mat) != self.plain[index]:  # the draws change pipeline variant
-            self.plain[index] = not self.plain[index]
+        plain = plain_stage(mat)
+        if plain != self.plain[index]:  # the draws change pipeline variant
+            self.plain[index] = plain
             self.bindings_version += 1
 
     def set_material(self, index: int, material: Material) -> None:
@@ -260,6 +261,10 @@ class SceneGpu:
         if k != self.texture_of[index]:
             self.texture_of[index] = k
             self.bindings_version += 1
+
+    def slot_plain(self, slot: int) -> bool:
+        """Whether object `slot` draws with a plain texture stage (its material's plain_stage)."""
+        return self.plain[self.object_materials[slot]]
 
     def set_object_material(self, slot: int, material: int) -> None:
         """Draw object `slot` with another row of the material table (the viewer's highlight):

@@ -71,7 +71,7 @@ class MeshPass:
         version = (sg.bindings_version, self.state.SRGBTEXTURE)
         if self._cmds_version != version:
             ranges, groups = sg.geometry.ranges, sg.groups(self.state.SRGBTEXTURE)
-            keyed = sorted((0 if sg.plain[sg.object_materials[slot]] else 1, sg.texture_of[mat], mesh, slot)
+            keyed = sorted((0 if sg.slot_plain(slot) else 1, sg.texture_of[mat], mesh, slot)
                            for mat, mesh, slot in self.draws
                            if ranges[mesh] is not None and ranges[mesh][1] and groups[sg.texture_of[mat]] is not None)
             cmds, bound, variant = [], None, None
@@ -104,7 +104,7 @@ class MeshPass:
         ctx.queue.write_buffer(self._params, 0, renderstate.uniform_values(state).tobytes())
         self.state = state
         self._dynamic = renderstate.dynamic_state(state)
-        self._pipelines = {}  # plain -> pipeline under this state: no key built per frame
+        self._pipelines = {}  # pipelines under this state, by variant: no key built per frame
 
     def pipeline(self, plain: bool = False):
         """The pass's pipeline; `plain`: its STAGE_PLAIN twin, for materials whose texture stage
@@ -116,7 +116,7 @@ class MeshPass:
         variant = self.variant + (("STAGE_PLAIN",) if plain else ())
         defines = forward_defines(self.state, self.features) | dict.fromkeys(variant, 1)
         pipe = self._pipelines[plain] = state_pipeline(
-            ctx, ("forward", variant, "CLIP_DISTANCES" in defines), lambda: ctx.shaders.get(SHADER, defines), self.state,
+            ctx, ("forward", *sorted(defines.items())), lambda: ctx.shaders.get(SHADER, defines), self.state,
             self.color_format, self.depth_format, self.sample_count,
             [sg.frame_layout, sg.texture_layout, ctx.pipelines.bind_group_layout("render-params", RENDER_ENTRIES)],
             [layouts.VERTEX_LAYOUT], label="forward")

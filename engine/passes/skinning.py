@@ -63,15 +63,19 @@ class SkinnedMeshPass(MeshPass):
     def pipeline(self, plain: bool = False):
         if self.method is not SkinMethod.VERTEX_SHADER:
             return super().pipeline(plain)
+        pipe = self._pipelines.get(("skinned", plain))
+        if pipe is not None:
+            return pipe
         ctx, sg = self.sg.ctx, self.sg
         groups = {layouts.GROUP_FRAME: sg.frame_layout, layouts.GROUP_TEXTURE: sg.texture_layout,
                   layouts.GROUP_RENDER: ctx.pipelines.bind_group_layout("render-params", RENDER_ENTRIES),
                   layouts.GROUP_SKIN: ctx.pipelines.bind_group_layout("skin-palette", PALETTE_ENTRIES)}
         defines = forward_defines(self.state, self.features) | {"SKINNED": 1} | ({"STAGE_PLAIN": 1} if plain else {})
-        return state_pipeline(ctx, ("forward-skinned", plain, "CLIP_DISTANCES" in defines),
-                              lambda: ctx.shaders.get(SHADER, defines), self.state,
-                              self.color_format, self.depth_format, self.sample_count, padded_layouts(ctx, groups),
-                              [layouts.VERTEX_LAYOUT, layouts.SKIN_VERTEX_LAYOUT], label="forward-skinned")
+        pipe = self._pipelines[("skinned", plain)] = state_pipeline(
+            ctx, ("forward-skinned", *sorted(defines.items())), lambda: ctx.shaders.get(SHADER, defines), self.state,
+            self.color_format, self.depth_format, self.sample_count, padded_layouts(ctx, groups),
+            [layouts.VERTEX_LAYOUT, layouts.SKIN_VERTEX_LAYOUT], label="forward-skinned")
+        return pipe
 
     def dispatch(self, cpass) -> None:
         """COMPUTE: skin every character once for this frame (nothing for the other methods)."""
@@ -87,9 +91,8 @@ class SkinnedMeshPass(MeshPass):
             rpass.set_pipeline(self.pipeline())
         rpass.set_bind_group(layouts.GROUP_FRAME, view.group)
         rpass.set_bind_group(layouts.GROUP_RENDER, self._params_group)
-        for d in sorted(self.characters, key=lambda d: (not sg.plain[sg.object_materials[d.object]],
-                                                        sg.texture_of[d.material])):
-            plain = sg.plain[sg.object_materials[d.object]]
+        for d in sorted(self.characters, key=lambda d: (not sg.slot_plain(d.object), sg.texture_of[d.material])):
+            plain = sg.slot_plain(d.object)
             if plain is not kind:
                 rpass.set_pipeline(self.pipeline(plain))
                 kind = plain

@@ -3,8 +3,7 @@
 // many planes are enabled (xframe.renderstate.shader_defines). With CLIP_DISTANCES (the
 // device has the clip-distances feature) the vertex stage hands the rasteriser the distances
 // and it clips the triangles, as D3D9 clipped geometry; otherwise the fragment stage discards,
-// which every adapter supports but which costs the fragments' shading and, on lavapipe, the
-// early depth test of every draw that has it (a mirror's whole reflection).
+// which every adapter supports (the clipped fragments are shaded first).
 #include "common/renderparams.wgsl"
 
 #ifdef CLIP_PLANES
