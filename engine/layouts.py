@@ -70,15 +70,21 @@ WGSL_STRUCTS["RenderParams"] = RENDER_PARAMS
 # GPU skinning (xframe.gpu.skinning; shaders/common/skinning.wgsl mirrors these). Group 3, not 2:
 # group 2 is the render-state uniforms, which a skinned forward variant may need as well.
 GROUP_SKIN = 3
-BINDING_PALETTE = 0  # array<vec4f>: PALETTE_ROWS rows a bone, a crowd's characters one after another
+BINDING_PALETTE = 0  # uniform array<vec4f, PALETTE_BINDING_ROWS>: PALETTE_ROWS rows a bone
 PALETTE_ROWS = 3  # the D3DX bone matrix's first three columns, each a vec4 (its 4x3 affine part)
+# a palette binding is 64 KiB, the uniform binding size every WebGPU adapter allows: one
+# character's bones (at most MAX_BONES), or a run of a crowd's characters one after another
+PALETTE_BINDING_ROWS = 4096
+MAX_BONES = PALETTE_BINDING_ROWS // PALETTE_ROWS  # 1365: D3D9's indexed vertex blending had 256
 # compute pre-skinning only (same group): source vertices, influences, skinned output, parameters
 BINDING_SKIN_SOURCE, BINDING_SKIN_INFLUENCES, BINDING_SKIN_OUTPUT, BINDING_SKIN_PARAMS = 1, 2, 3, 4
-SKIN_WORKGROUP_SIZE = 64
+# 256: 3.5 % faster than 64 on lavapipe (tests/bench/bench_skinning_gpu.py's crowd, 400 interleaved
+# dispatches each); a GPU runs either well
+SKIN_WORKGROUP_SIZE = 256
 SKIN_PARAMS = np.dtype([
     ("vertex_count", np.uint32),
     ("palette_stride", np.uint32),  # vec4 rows from one character's palette to the next
-    ("pad0", np.uint32),
+    ("first_character", np.uint32),  # the dispatch's first character (its palette binding's)
     ("pad1", np.uint32),
 ])
 WGSL_STRUCTS["SkinParams"] = SKIN_PARAMS

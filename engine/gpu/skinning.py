@@ -1,15 +1,16 @@
 """GPU skinning's objects: the SDK sample's methods on WebGPU, checked against xframe.skin.software.
 
 VERTEX_SHADER  the forward pass's SKINNED variant skins in the vertex stage from a second vertex
-               buffer (4 bone indices + 4 weights) and the palette, a storage buffer in group
-               layouts.GROUP_SKIN: any number of bones, not D3D9's 26-matrix constant limit.
+               buffer (4 bone indices + 4 weights) and the palette, a 64 KiB uniform binding in
+               group layouts.GROUP_SKIN: up to layouts.MAX_BONES (1365) bones, not the 26
+               matrices of the SDK sample's D3D9 constant registers.
 COMPUTE        a compute pass pre-skins into an output vertex buffer in the ordinary 32-byte
                layout, which the unchanged forward pipeline (and mirror, shadow, ... passes) then
                draws: a character seen several times is skinned once per frame.
 SOFTWARE       the NumPy reference's result written into that same output buffer.
 
 Characters of one mesh form a SkinnedCrowdGpu: one palette buffer, one output buffer, one
-dispatch for all of them. Every GPU object is made at load time; a frame writes the palettes
+dispatch for each run of them that one palette binding holds. Every GPU object is made at load time; a frame writes the palettes
 (one queue.write_buffer per crowd into an existing buffer) and dispatches. Both GPU methods call
 skin_vertex() from shaders/common/skinning.wgsl, so they draw the same pixels;
 read_back_vertex_shader() and read_back_compute() return what each computed, for checks against
@@ -23,6 +24,7 @@ import numpy as np
 import wgpu
 from xframe import layouts
 from xframe.drawlist import MeshData
+from xframe.errors import InputError
 
 COMPUTE_SHADER = "passes/skin_compute.wgsl"
 READBACK_SHADER = "passes/skin_readback.wgsl"
@@ -31,16 +33,18 @@ MAX_DISPATCH = 65535  # WebGPU's default maxComputeWorkgroupsPerDimension
 
 
 _STORAGE_RO = {"type": "read-only-storage"}
+_UNIFORM = {"type": "uniform"}
+PALETTE_BYTES = layouts.PALETTE_BINDING_ROWS * 16  # every palette binding's size (skinning.wgsl)
 PALETTE_ENTRIES = [
-    {"binding": layouts.BINDING_PALETTE, "visibility": wgpu.ShaderStage.VERTEX, "buffer": _STORAGE_RO},
+    {"binding": layouts.BINDING_PALETTE, "visibility": wgpu.ShaderStage.VERTEX, "buffer": _UNIFORM},
 ]
 COMPUTE_ENTRIES = [
-    {"binding": layouts.BINDING_PALETTE, "visibility": wgpu.ShaderStage.COMPUTE, "buffer": _STORAGE_RO},
+    {"binding": layouts.BINDING_PALETTE, "visibility": wgpu.ShaderStage.COMPUTE, "buffer": _UNIFORM},
     {"binding": layouts.BINDING_SKIN_SOURCE, "visibility": wgpu.ShaderStage.COMPUTE, "buffer": _STORAGE_RO},
     {"binding": layouts.BINDING_SKIN_INFLUENCES, "visibility": wgpu.ShaderStage.COMPUTE, "buffer": _STORAGE_RO},
     {"binding": layouts.BINDING_SKIN_OUTPUT, "visibility": wgpu.ShaderStage.COMPUTE,
      "buffer": {"type": "storage"}},
-    {"binding": layouts.BINDING_SKIN_PARAMS, "visibility": wgpu.ShaderStage.COMPUTE, "buffer": {"type": "uniform"}},
+    {"binding": layouts.BINDING_SKIN_PARAMS, "visibility": wgpu.ShaderStage.COMPUTE, "buffer": _UNIFORM},
 ]
 
 
@@ -66,6 +70,10 @@ class _SkinGeometry:
                              f"{w.shape} must both be ({n}, 4)")
         if bone_count < 1:
             raise ValueError(f"skinned mesh {mesh.name!r}: bone_count must be >= 1, got {bone_count}")
+        if bone_count > layouts.MAX_BONES:
+            raise InputError(f"skinned mesh {mesh.name!r}: {bone_count} bones, more than the "
+                             f"{layouts.MAX_BONES} a GPU palette holds; skin it in software "
+                             "(--skinning software)")
         if n > MAX_DISPATCH * layouts.SKIN_WORKGROUP_SIZE:
             raise ValueError(f"skinned mesh {mesh.name!r}: {n} vertices, more than one dispatch skins")
         if n and int(bones.max()) >= bone_count:
@@ -107,9 +115,10 @@ class SkinnedCrowdGpu:
 
     Character k's palette is rows [k * palette_stride, ...) of the palette buffer, three vec4
     rows a bone (layouts.PALETTE_ROWS); its skinned vertices are slot k of the output buffer. A
-    frame is one palette write and one dispatch for the whole crowd (workgroups.y = characters),
-    not one of each per character: on lavapipe a dispatch costs about as much as skinning a
-    character. `characters[k]` is the per-character handle (SkinnedMeshGpu).
+    frame is one palette write and one dispatch for each run of characters whose palettes one
+    64 KiB uniform binding holds (`per_binding`; workgroups.y = characters), not one of each per
+    character: on lavapipe a dispatch costs about as much as skinning a character.
+    `characters[k]` is the per-character handle (SkinnedMeshGpu).
     """
 
     def __init__(self, ctx, mesh: MeshData, bone_indices, weights, bone_count: int, count: int = 1, *,
@@ -122,9 +131,10 @@ class SkinnedCrowdGpu:
         self.count = int(count)
         self.workgroups = (g.vertex_count + layouts.SKIN_WORKGROUP_SIZE - 1) // layouts.SKIN_WORKGROUP_SIZE
         rows = layouts.PALETTE_ROWS * g.bone_count
-        # a character's palette starts where a storage binding may start (the VS method binds it)
-        align = max(16, int(ctx.device.limits["min-storage-buffer-offset-alignment"]))
+        # a character's palette starts where a uniform binding may start (the VS method binds it)
+        align = max(16, int(ctx.device.limits["min-uniform-buffer-offset-alignment"]))
         self.palette_stride = _round_up(rows * 16, align) // 16  # in vec4 rows
+        self.per_binding = layouts.PALETTE_BINDING_ROWS // self.palette_stride
         # CPU copy of every palette (kept so a device rebuild restores the poses); bind pose first
         self._palettes = np.zeros((self.count, self.palette_stride, 4), np.float32)
         self._rows = self._palettes[:, :rows].reshape(self.count, g.bone_count, layouts.PALETTE_ROWS, 4)
@@ -141,33 +151,40 @@ class SkinnedCrowdGpu:
     def _build(self, ctx) -> None:
         device, g = ctx.device, self.geometry
         name = g.mesh.name
+        # the last character's binding runs PALETTE_BYTES from its start, past the rows written
+        stride_bytes = self.palette_stride * 16
         self.palette_buffer = device.create_buffer(
-            label=f"{name}-palettes", size=self._palettes.nbytes,
-            usage=wgpu.BufferUsage.STORAGE | wgpu.BufferUsage.COPY_DST)
+            label=f"{name}-palettes", size=(self.count - 1) * stride_bytes + PALETTE_BYTES,
+            usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
         ctx.queue.write_buffer(self.palette_buffer, 0, self._palettes)
         # COPY_DST for SOFTWARE uploads, COPY_SRC for read-back checks
         self.output_buffer = device.create_buffer(
             label=f"{name}-skinned-vb", size=self.count * self.slot_bytes,
             usage=(wgpu.BufferUsage.STORAGE | wgpu.BufferUsage.VERTEX
                    | wgpu.BufferUsage.COPY_SRC | wgpu.BufferUsage.COPY_DST))
-        params = np.zeros((), layouts.SKIN_PARAMS)
-        params["vertex_count"], params["palette_stride"] = g.vertex_count, self.palette_stride
-        self.params_buffer = device.create_buffer_with_data(
-            label=f"{name}-skin-params", data=params.tobytes(), usage=wgpu.BufferUsage.UNIFORM)
-        palette_bytes = layouts.PALETTE_ROWS * g.bone_count * 16
         self.palette_groups = [device.create_bind_group(
             label=f"{name}-palette-{k}", layout=_layout(ctx, "skin-palette", PALETTE_ENTRIES),
             entries=[{"binding": layouts.BINDING_PALETTE, "resource": {
-                "buffer": self.palette_buffer, "offset": k * self.palette_stride * 16, "size": palette_bytes}}])
+                "buffer": self.palette_buffer, "offset": k * stride_bytes, "size": PALETTE_BYTES}}])
             for k in range(self.count)]
-        self.compute_group = device.create_bind_group(
-            label=f"{name}-skin-compute", layout=_layout(ctx, "skin-compute", COMPUTE_ENTRIES), entries=[
-                {"binding": layouts.BINDING_PALETTE, "resource": {"buffer": self.palette_buffer}},
-                {"binding": layouts.BINDING_SKIN_SOURCE, "resource": {"buffer": g.vertex_buffer}},
-                {"binding": layouts.BINDING_SKIN_INFLUENCES, "resource": {"buffer": g.influence_buffer}},
-                {"binding": layouts.BINDING_SKIN_OUTPUT, "resource": {"buffer": self.output_buffer}},
-                {"binding": layouts.BINDING_SKIN_PARAMS, "resource": {"buffer": self.params_buffer}},
-            ])
+        # COMPUTE: one (first character, count, bind group) a binding's run of characters
+        self.runs = []
+        for first in range(0, self.count, self.per_binding):
+            params = np.zeros((), layouts.SKIN_PARAMS)
+            params["vertex_count"], params["palette_stride"] = g.vertex_count, self.palette_stride
+            params["first_character"] = first
+            params_buffer = device.create_buffer_with_data(
+                label=f"{name}-skin-params-{first}", data=params.tobytes(), usage=wgpu.BufferUsage.UNIFORM)
+            group = device.create_bind_group(
+                label=f"{name}-skin-compute-{first}", layout=_layout(ctx, "skin-compute", COMPUTE_ENTRIES), entries=[
+                    {"binding": layouts.BINDING_PALETTE, "resource": {
+                        "buffer": self.palette_buffer, "offset": first * stride_bytes, "size": PALETTE_BYTES}},
+                    {"binding": layouts.BINDING_SKIN_SOURCE, "resource": {"buffer": g.vertex_buffer}},
+                    {"binding": layouts.BINDING_SKIN_INFLUENCES, "resource": {"buffer": g.influence_buffer}},
+                    {"binding": layouts.BINDING_SKIN_OUTPUT, "resource": {"buffer": self.output_buffer}},
+                    {"binding": layouts.BINDING_SKIN_PARAMS, "resource": {"buffer": params_buffer}},
+                ])
+            self.runs.append((first, min(self.per_binding, self.count - first), group, params_buffer))
 
     # --- per frame ----------------------------------------------------------------------------
     def _set_palette(self, k: int, palette) -> None:
@@ -207,8 +224,9 @@ class SkinnedCrowdGpu:
     def dispatch_bound(self, cpass) -> None:
         """dispatch() without setting the pipeline: after skin_compute_pipeline() is set."""
         if self.workgroups:
-            cpass.set_bind_group(layouts.GROUP_SKIN, self.compute_group)
-            cpass.dispatch_workgroups(self.workgroups, self.count)
+            for _, count, group, _ in self.runs:
+                cpass.set_bind_group(layouts.GROUP_SKIN, group)
+                cpass.dispatch_workgroups(self.workgroups, count)
 
 
 class SkinnedMeshGpu:

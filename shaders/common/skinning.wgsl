@@ -14,9 +14,11 @@ struct SkinnedVertex {
 // Three vec4 rows per bone: the first three columns of the D3DX row-vector matrix
 // (bone = offset x combined), i.e. its affine 4x3 part, the layout D3D9 skinning shaders kept in
 // constant registers. 48 bytes a bone instead of 64: the palette reads are the dearest part.
-// Runtime-sized: any number of bones, not D3D9's 26-matrix constant-register limit; one buffer
-// may hold a whole crowd's palettes, `base` picks a character's (in vec4 rows).
-@group(3) @binding(0) var<storage, read> palette: array<vec4f>;
+// A uniform array like D3D9's constants, not a storage one: lavapipe reads it per vertex 23 %
+// faster in the compute pass (tests/bench/bench_skinning_gpu.py's crowd, interleaved A/B).
+// 64 KiB (layouts.PALETTE_BINDING_ROWS), the size every adapter binds: up to 1365 bones, and
+// one binding may hold a run of a crowd's palettes, `base` picks a character's (in vec4 rows).
+@group(3) @binding(0) var<uniform> palette: array<vec4f, 4096>;
 
 fn bone(base: u32, i: u32) -> mat3x4f {
   let k = base + 3u * i;

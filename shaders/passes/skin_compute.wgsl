@@ -1,13 +1,14 @@
 // Compute pre-skinning of a crowd: invocation (i, c) writes vertex i of character c in the 32-byte
 // interleaved layout (engine/layouts.py VERTEX_LAYOUT), so the unchanged forward pipeline
 // (and any other pass) draws the output: a character is skinned once per frame. One dispatch
-// skins every character of one mesh (workgroups.y = characters).
+// skins the characters of one mesh whose palettes one binding holds (workgroups.y = characters,
+// counted from params.first_character): tiny.x's 35 bones fit 36 characters in a binding.
 #include "common/skinning.wgsl"
 
 struct SkinParams {
   vertex_count: u32,
   palette_stride: u32,
-  pad0: u32,
+  first_character: u32,
   pad1: u32,
 };
 
@@ -27,7 +28,7 @@ fn cs_main(@builtin(global_invocation_id) id: vec3u) {
   }
   let a = src[2u * i];
   let b = src[2u * i + 1u];
-  let o = 2u * (id.y * n + i);
+  let o = 2u * ((params.first_character + id.y) * n + i);
 #ifdef COPY_ONLY
   // tests/bench/bench_skinning_gpu.py's floor: the same dispatch, loads and stores, no skinning
   dst[o] = a;

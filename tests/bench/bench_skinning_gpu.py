@@ -18,8 +18,9 @@ frame), drawn lit at the given size. Medians after warm-up, per row and n:
                            SKINNED minus the same draws of already-skinned buffers
             Wall-clock differences: lavapipe's timestamps put a compute pass at ~0 ms (its
             begin timestamp is taken when the rasterizer flushes, after the dispatch).
-and the NumPy reference (xframe.skin.software.skin_vertices) per character, for the ratio.
-Rows are interleaved frame by frame, so a change in machine load hits them all alike.
+and the NumPy reference (xframe.skin.software.skin_vertices, one character) as a row of its
+own, for the ratio. Rows are interleaved frame by frame, the reference among them, so a change
+in machine load (it swings 2x within minutes on the shared 2-core machine) hits them all alike.
 """
 from __future__ import annotations
 
@@ -55,6 +56,7 @@ BLEND = 0.3  # share of each bone's length blended with the next bone
 WARMUP, POSES = 10, 32
 VS, CS = SkinMethod.VERTEX_SHADER, SkinMethod.COMPUTE
 STATIC = "bind-pose"  # already-skinned buffers through the plain forward pipeline: skins nothing
+NUMPY = "numpy-reference"  # one character through xframe.skin.software.skin_vertices
 SMALL = (32, 18)  # target of the vertex-work rows: the fill is negligible there
 
 
@@ -78,21 +80,12 @@ def character():
     return mesh, idx, w
 
 
-def numpy_ms(mesh, idx, w, pal, frames: int) -> float:
-    times = []
-    for f in range(WARMUP + frames):
-        t0 = time.perf_counter()
-        skin_vertices(mesh.positions, mesh.normals, idx, w, pal[f % POSES])
-        if f >= WARMUP:
-            times.append((time.perf_counter() - t0) * 1e3)
-    return statistics.median(times)
-
-
 class Crowd:
     """n characters on a grid, one SceneGpu instance each (world matrix and material), one crowd."""
 
     def __init__(self, ctx, n: int, size: tuple[int, int], mesh, idx, w):
         self.ctx, self.n, self.size = ctx, n, size
+        self.mesh, self.idx, self.w = mesh, idx, w
         side = int(np.ceil(np.sqrt(n)))
         placed = [(0, 0, d3dx.translation((k % side - (side - 1) / 2) * 1.2, 0.0, (k // side) * 1.2))
                   for k in range(n)]
@@ -172,6 +165,12 @@ class Crowd:
         self.readback.unmap()
         return cpu
 
+    def numpy(self, f: int, pal: np.ndarray) -> float:
+        """The reference: one character skinned by NumPy; its ms."""
+        t0 = time.perf_counter()
+        skin_vertices(self.mesh.positions, self.mesh.normals, self.idx, self.w, pal[f % POSES])
+        return (time.perf_counter() - t0) * 1e3
+
     def run(self, frames: int, pal: np.ndarray) -> dict[str, dict]:
         small = f"@{SMALL[0]}x{SMALL[1]}"
         rows = {
@@ -183,6 +182,7 @@ class Crowd:
             "no-dispatch-alone": lambda f: self.skin_alone(f, pal, dispatch=None),
             "vertex-shader" + small: lambda f: self.frame(VS, f, pal, SMALL),
             STATIC + small: lambda f: self.frame(STATIC, f, pal, SMALL),
+            NUMPY: lambda f: self.numpy(f, pal),
         }
         self.frame(CS, 0, pal, SMALL)  # the bind-pose rows draw skinned buffers
         cpu, wall = ({r: [] for r in rows} for _ in range(2))
@@ -197,7 +197,7 @@ class Crowd:
                     cpu[r].append(c)
                     wall[r].append((t1 - t0) * 1e3)
                     for name, ms in self.timer.gpu_ms.items():
-                        if ms is not None:
+                        if ms is not None and r != NUMPY:  # the timer still holds the last GPU row's
                             gpu[r][name].append(ms)
         out = {}
         for r in rows:
@@ -226,22 +226,22 @@ def main(argv=None) -> int:
     ctx = get_context()
     mesh, idx, w = character()
     pal = poses()
-    ref_ms = numpy_ms(mesh, idx, w, pal, args.frames)
     records = []
     for n in args.n:
-        for rec in Crowd(ctx, n, size, mesh, idx, w).run(args.frames, pal).values():
+        rows = Crowd(ctx, n, size, mesh, idx, w).run(args.frames, pal)
+        ref_ms = rows[NUMPY]["frame_ms"]  # measured among this crowd's rows
+        for rec in rows.values():
             per = None if rec["skin_ms"] is None else rec["skin_ms"] / n
             rec["skin_ms_per_char"] = per
             rec["numpy_over_gpu_per_char"] = ref_ms / per if per is not None and per > 0 else None
             records.append(rec)
     if args.json:
         print(json.dumps({"adapter": ctx.describe(), "size": list(size), "vertices": len(mesh.positions),
-                          "bones": BONES, "frames": args.frames, "numpy_ms_per_char": ref_ms,
-                          "records": records}, indent=1))
+                          "bones": BONES, "frames": args.frames, "records": records}, indent=1))
         return 0
     print(f"adapter: {ctx.describe()}; {size[0]}x{size[1]}; {len(mesh.positions)} vertices, {BONES} bones "
           f"per character; medians over {args.frames} frames after {WARMUP} warm-up")
-    print(f"numpy skin_vertices: {ref_ms:.3f} ms per character")
+    print(f"numpy/gpu: the {NUMPY} row's ms (one character) over skin/char, both from the same crowd's run")
     print(f"{'row':<22}{'n':>4}{'cpu ms':>9}{'gpu ms':>9}{'frame ms':>10}{'skin ms':>9}{'skin/char':>11}"
           f"{'numpy/gpu':>11}")
 

@@ -238,6 +238,36 @@ def test_instances_share_vertex_data_but_not_the_pose(gpu):
     assert_matches_reference(read_back_vertex_shader(b), mesh, idx, w, bend(6, 4.0, -0.3))
 
 
+def test_crowd_past_one_palette_binding_dispatches_per_run(gpu):
+    """A 64 KiB palette binding holds per_binding characters; a bigger crowd dispatches a run
+    each, every character still skinned by its own palette, for both GPU methods."""
+    rng = np.random.default_rng(11)
+    mesh, idx, w = random_mesh(rng, 150, 40)
+    probe = SkinnedCrowdGpu(gpu, mesh, idx, w, 40, count=1)
+    n = probe.per_binding + 2
+    crowd = SkinnedCrowdGpu(gpu, mesh, idx, w, 40, count=n)
+    assert crowd.palette_stride * crowd.per_binding <= layouts.PALETTE_BINDING_ROWS
+    pals = [random_palette(rng, 40) for _ in range(n)]
+    crowd.upload_palettes(pals)
+    rec = _RecordingPass()
+    crowd.dispatch_bound(rec)
+    assert [c for c in rec.calls if c[0] == "dispatch_workgroups"] == [
+        ("dispatch_workgroups", (crowd.workgroups, crowd.per_binding)), ("dispatch_workgroups", (crowd.workgroups, 2))]
+    for k in (0, crowd.per_binding - 1, crowd.per_binding, n - 1):
+        for read in GPU_METHODS.values():
+            assert_matches_reference(read(crowd.characters[k]), mesh, idx, w, pals[k])
+
+
+def test_more_bones_than_a_palette_binding_holds_is_a_clear_error(gpu):
+    from xframe.errors import InputError
+
+    rng = np.random.default_rng(2)
+    mesh, idx, w = random_mesh(rng, 20, 3)
+    with pytest.raises(InputError, match=f"{layouts.MAX_BONES + 1} bones, more than the {layouts.MAX_BONES}"):
+        SkinnedMeshGpu(gpu, mesh, idx, w, layouts.MAX_BONES + 1)
+    SkinnedMeshGpu(gpu, mesh, idx, w, layouts.MAX_BONES)  # the limit itself fits
+
+
 class _RecordingPass:
     """Stands in for a GPUComputePassEncoder: records what a crowd encodes."""
 
@@ -262,7 +292,7 @@ def test_crowd_skins_every_character_in_one_dispatch(gpu):
         for read in GPU_METHODS.values():
             assert_matches_reference(read(ch), mesh, idx, w, pal)
     assert crowd.characters[1].output_offset == crowd.slot_bytes
-    assert crowd.palette_stride * 16 % gpu.device.limits["min-storage-buffer-offset-alignment"] == 0
+    assert crowd.palette_stride * 16 % gpu.device.limits["min-uniform-buffer-offset-alignment"] == 0
     # one character's write leaves the others' rows alone
     crowd.characters[2].upload_palette(pals[0])
     assert_matches_reference(read_back_compute(crowd.characters[1]), mesh, idx, w, pals[1])
@@ -333,8 +363,9 @@ def test_bad_skin_data_is_refused(gpu):
 
 def test_wgsl_bindings_match_layouts():
     text = (shader_root() / "common" / "skinning.wgsl").read_text()
-    m = re.search(r"@group\((\d+)\)\s*@binding\((\d+)\)\s*var<storage, read> palette: array<vec4f>", text)
+    m = re.search(r"@group\((\d+)\)\s*@binding\((\d+)\)\s*var<uniform> palette: array<vec4f, (\d+)>", text)
     assert m and (int(m.group(1)), int(m.group(2))) == (layouts.GROUP_SKIN, layouts.BINDING_PALETTE)
+    assert int(m.group(3)) == layouts.PALETTE_BINDING_ROWS
     compute = (shader_root() / "passes" / "skin_compute.wgsl").read_text()
     found = {name: (int(g), int(b)) for g, b, name in
              re.findall(r"@group\((\d+)\)\s*@binding\((\d+)\)\s*var<[^>]*>\s*(\w+)", compute)}
@@ -342,7 +373,9 @@ def test_wgsl_bindings_match_layouts():
                      "influences": (layouts.GROUP_SKIN, layouts.BINDING_SKIN_INFLUENCES),
                      "dst": (layouts.GROUP_SKIN, layouts.BINDING_SKIN_OUTPUT),
                      "params": (layouts.GROUP_SKIN, layouts.BINDING_SKIN_PARAMS)}
-    assert layouts.SKIN_WORKGROUP_SIZE == 64
+    # the size is one constant, within WebGPU's default limits every adapter meets
+    assert "@workgroup_size({{WORKGROUP_SIZE}})" in compute
+    assert 1 <= layouts.SKIN_WORKGROUP_SIZE <= 256
 
 
 def test_non_skinned_forward_shader_is_unchanged_by_the_variant():
