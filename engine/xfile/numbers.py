@@ -203,9 +203,11 @@ def _fast_chunk(pieces: list):
         values /= _DIVISORS[e.view(np.int64)]
     else:
         np.negative(values, out=values, where=negative)
-    # each piece's numbers: where its first byte falls among the numbers' first bytes
+    # each piece's numbers: where its first byte falls among the numbers' first bytes (slices
+    # in a comprehension: np.split's Python loop cost ~4 us a piece, tiny.x has 142 a load)
     offsets = np.cumsum([len(_PAD)] + [len(p) + 1 for p in pieces[:-1]])
-    return np.split(values, np.searchsorted(starts, offsets[1:]))
+    bounds = [0, *np.searchsorted(starts, offsets[1:]).tolist(), n]
+    return [values[a:b] for a, b in zip(bounds, bounds[1:])]
 
 
 def _first_words(pair, lanes, value, e, points: bool):
