@@ -197,7 +197,8 @@ class GPUContext:
     def _request_device(self):
         limits = {}
         try:
-            # storage buffers hold bone palettes and per-object data: ask for what the adapter has
+            # storage buffers hold per-object data, materials and skinned vertices: ask for what the
+            # adapter has (bone palettes are 64 KiB uniform bindings, which every adapter allows)
             limits["max-storage-buffer-binding-size"] = self.adapter.limits["max-storage-buffer-binding-size"]
             limits["max-buffer-size"] = self.adapter.limits["max-buffer-size"]
         except (KeyError, TypeError):
