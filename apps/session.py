@@ -216,9 +216,15 @@ class ViewerSession:
             raise InputError(f"{self.name}: no skinned meshes to skin")
         if method is self.scene.skin_method:
             return
+        before = self.scene.skin_method
         self.scene.skin_method = method
         self._pose()  # SOFTWARE needs this pose's vertices before its first frame
-        self._build_renderer()
+        try:
+            self._build_renderer()
+        except InputError:  # e.g. a skeleton too big for a GPU palette: the old method stays
+            self.scene.skin_method = before
+            self._pose()
+            raise
         if self.panel is not None:
             from xframe.apps.panel import scene_facts
 

@@ -68,7 +68,7 @@ def load_scene(name: str, set_name: str | None = None, skinning: SkinMethod | st
         if not is_file:
             raise InputError(f"{name}: no such file")
         xs = XScene(xfile.load(name, texture_dirs=check_texture_dirs(texture_dirs)), set_name,
-                    skin_method=method or SkinMethod.VERTEX_SHADER,
+                    skin_method=method,
                     ticks_per_second=ticks_per_second)
         if ticks_per_second is not None and not xs.sets:
             raise InputError(f"--tps {ticks_per_second:g}: {name} has no animation sets")

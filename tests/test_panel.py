@@ -2,6 +2,7 @@
 and its controls map onto D3D9 render states."""
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -355,6 +356,28 @@ def test_skinning_method_switches_live(gpu):
         img = v.frame()[:, 320:]
         assert (np.abs(img.astype(int) - ref).max(axis=2) > 12).mean() < 0.002  # the same character
         assert s.timings[m].frame_ms and s.timings[m].medians()[0] is not None
+
+
+def test_a_gpu_method_the_skeleton_is_too_big_for_keeps_the_method(gpu, tmp_path):
+    import warnings
+
+    from xframe import layouts
+    from xframe.skin.methods import SkinMethod
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent / "gpu"))
+    from test_skinning_gpu import _many_bones_x
+
+    x = tmp_path / "bones.x"
+    _many_bones_x(x, layouts.MAX_BONES + 1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the fallback's warning: tests/gpu/test_skinning_gpu.py
+        v = _Viewer(gpu, str(x), 640, 700)
+    s = v.session
+    assert s.skin_method is SkinMethod.SOFTWARE
+    v.open("skinning")
+    v.click("skin:vertex-shader")
+    assert s.skin_method is SkinMethod.SOFTWARE and "more than the 1365 a GPU palette holds" in s.error
+    v.frame()  # still draws
 
 
 def test_technique_toggles_rebuild_without_the_technique(gpu):

@@ -10,8 +10,9 @@ COMPUTE        a compute pass pre-skins into an output vertex buffer in the ordi
 SOFTWARE       the NumPy reference's result written into that same output buffer.
 
 Characters of one mesh form a SkinnedCrowdGpu: one palette buffer, one output buffer, one
-dispatch for each run of them that one palette binding holds. Every GPU object is made at load time; a frame writes the palettes
-(one queue.write_buffer per crowd into an existing buffer) and dispatches. Both GPU methods call
+dispatch for each run of them that one palette binding holds. Every GPU object is made at load
+time; a frame writes the palettes (one queue.write_buffer per crowd into an existing buffer) and
+dispatches. A skeleton of more bones than a binding holds is skinned by SOFTWARE only. Both GPU methods call
 skin_vertex() from shaders/common/skinning.wgsl, so they draw the same pixels;
 read_back_vertex_shader() and read_back_compute() return what each computed, for checks against
 the CPU reference. The pass that draws characters is xframe.passes.skinning's SkinnedMeshPass.
@@ -25,6 +26,7 @@ import wgpu
 from xframe import layouts
 from xframe.drawlist import MeshData
 from xframe.errors import InputError
+from xframe.skin.methods import too_many_bones
 
 COMPUTE_SHADER = "passes/skin_compute.wgsl"
 READBACK_SHADER = "passes/skin_readback.wgsl"
@@ -70,10 +72,6 @@ class _SkinGeometry:
                              f"{w.shape} must both be ({n}, 4)")
         if bone_count < 1:
             raise ValueError(f"skinned mesh {mesh.name!r}: bone_count must be >= 1, got {bone_count}")
-        if bone_count > layouts.MAX_BONES:
-            raise InputError(f"skinned mesh {mesh.name!r}: {bone_count} bones, more than the "
-                             f"{layouts.MAX_BONES} a GPU palette holds; skin it in software "
-                             "(--skinning software)")
         if n > MAX_DISPATCH * layouts.SKIN_WORKGROUP_SIZE:
             raise ValueError(f"skinned mesh {mesh.name!r}: {n} vertices, more than one dispatch skins")
         if n and int(bones.max()) >= bone_count:
@@ -134,10 +132,12 @@ class SkinnedCrowdGpu:
         # a character's palette starts where a uniform binding may start (the VS method binds it)
         align = max(16, int(ctx.device.limits["min-uniform-buffer-offset-alignment"]))
         self.palette_stride = _round_up(rows * 16, align) // 16  # in vec4 rows
+        # 0: too many bones for a binding; no palette is made, SOFTWARE alone skins the crowd
         self.per_binding = layouts.PALETTE_BINDING_ROWS // self.palette_stride
         # CPU copy of every palette (kept so a device rebuild restores the poses); bind pose first
-        self._palettes = np.zeros((self.count, self.palette_stride, 4), np.float32)
-        self._rows = self._palettes[:, :rows].reshape(self.count, g.bone_count, layouts.PALETTE_ROWS, 4)
+        kept = self.count if self.per_binding else 0
+        self._palettes = np.zeros((kept, self.palette_stride, 4), np.float32)
+        self._rows = self._palettes[:, :rows].reshape(kept, g.bone_count, layouts.PALETTE_ROWS, 4)
         self._rows[...] = np.eye(4, dtype=np.float32)[:layouts.PALETTE_ROWS]
         self.slot_bytes = max(1, g.vertex_count) * layouts.VERTEX_STRIDE
         self._software = None  # (V, 8) staging for SOFTWARE uploads, made on first use
@@ -151,24 +151,26 @@ class SkinnedCrowdGpu:
     def _build(self, ctx) -> None:
         device, g = ctx.device, self.geometry
         name = g.mesh.name
+        # COPY_DST for SOFTWARE uploads, COPY_SRC for read-back checks
+        self.output_buffer = device.create_buffer(
+            label=f"{name}-skinned-vb", size=self.count * self.slot_bytes,
+            usage=(wgpu.BufferUsage.STORAGE | wgpu.BufferUsage.VERTEX
+                   | wgpu.BufferUsage.COPY_SRC | wgpu.BufferUsage.COPY_DST))
+        self.palette_buffer, self.palette_groups, self.runs = None, [], []
+        if not self.per_binding:
+            return
         # the last character's binding runs PALETTE_BYTES from its start, past the rows written
         stride_bytes = self.palette_stride * 16
         self.palette_buffer = device.create_buffer(
             label=f"{name}-palettes", size=(self.count - 1) * stride_bytes + PALETTE_BYTES,
             usage=wgpu.BufferUsage.UNIFORM | wgpu.BufferUsage.COPY_DST)
         ctx.queue.write_buffer(self.palette_buffer, 0, self._palettes)
-        # COPY_DST for SOFTWARE uploads, COPY_SRC for read-back checks
-        self.output_buffer = device.create_buffer(
-            label=f"{name}-skinned-vb", size=self.count * self.slot_bytes,
-            usage=(wgpu.BufferUsage.STORAGE | wgpu.BufferUsage.VERTEX
-                   | wgpu.BufferUsage.COPY_SRC | wgpu.BufferUsage.COPY_DST))
         self.palette_groups = [device.create_bind_group(
             label=f"{name}-palette-{k}", layout=_layout(ctx, "skin-palette", PALETTE_ENTRIES),
             entries=[{"binding": layouts.BINDING_PALETTE, "resource": {
                 "buffer": self.palette_buffer, "offset": k * stride_bytes, "size": PALETTE_BYTES}}])
             for k in range(self.count)]
         # COMPUTE: one (first character, count, bind group) a binding's run of characters
-        self.runs = []
         for first in range(0, self.count, self.per_binding):
             params = np.zeros((), layouts.SKIN_PARAMS)
             params["vertex_count"], params["palette_stride"] = g.vertex_count, self.palette_stride
@@ -188,6 +190,8 @@ class SkinnedCrowdGpu:
 
     # --- per frame ----------------------------------------------------------------------------
     def _set_palette(self, k: int, palette) -> None:
+        if not self.per_binding:
+            raise InputError(too_many_bones(self.geometry.mesh.name, self.geometry.bone_count))
         pal = np.asarray(palette)
         shape = (self.geometry.bone_count, 4, 4)
         if pal.shape != shape:
@@ -223,6 +227,8 @@ class SkinnedCrowdGpu:
 
     def dispatch_bound(self, cpass) -> None:
         """dispatch() without setting the pipeline: after skin_compute_pipeline() is set."""
+        if not self.per_binding:
+            raise InputError(too_many_bones(self.geometry.mesh.name, self.geometry.bone_count))
         if self.workgroups:
             for _, count, group, _ in self.runs:
                 cpass.set_bind_group(layouts.GROUP_SKIN, group)
@@ -273,6 +279,8 @@ class SkinnedMeshGpu:
     @property
     def palette_group(self):
         """The palette binding of this character's rows (the VERTEX_SHADER method)."""
+        if not self.crowd.per_binding:
+            raise InputError(too_many_bones(self.geometry.mesh.name, self.bone_count))
         return self.crowd.palette_groups[self.slot]
 
     @property

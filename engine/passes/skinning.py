@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import wgpu
 from xframe import layouts
+from xframe.errors import InputError
 from xframe.gpu.pipelines import state_pipeline
 from xframe.gpu.scene import DEPTH_FORMAT, RENDER_ENTRIES, SceneGpu, ViewUniforms
 from xframe.gpu.skinning import (
@@ -28,7 +29,7 @@ from xframe.graph import BufferDesc
 from xframe.passes.base import ORDER_SKINNED, Layer, Setup, Technique
 from xframe.passes.meshes import SHADER, MeshPass, forward_defines
 from xframe.renderstate import RenderState
-from xframe.skin.methods import SkinMethod
+from xframe.skin.methods import SkinMethod, too_many_bones
 
 SKINNED_VERTICES = "skinned-vertices"  # the graph's name for the crowds' output buffers
 
@@ -120,6 +121,11 @@ class Skinning(Technique):
     def __init__(self, s: Setup):
         scene = s.scene
         self.scene, self.method = scene, SkinMethod(scene.skin_method)
+        if self.method is not SkinMethod.SOFTWARE:
+            for b in scene.skins:
+                why = too_many_bones(scene.meshes[b.mesh].name, len(b.palette))
+                if why:
+                    raise InputError(why)
         # characters of one mesh and skin form one crowd: shared vertex, influence and index
         # buffers, one palette write and one dispatch a frame
         groups: dict[tuple, list[int]] = {}

@@ -23,7 +23,7 @@ from xframe.drawlist import Camera, DrawList, Light, Material, MeshData, SkinBin
 from xframe.errors import InputError, warn
 from xframe.pose.hierarchy import Hierarchy
 from xframe.pose.palette import palette
-from xframe.skin.methods import SkinMethod
+from xframe.skin.methods import SkinMethod, too_many_bones
 from xframe.skin.software import skin_vertices
 from xframe.skin.weights import SkinError, SkinWeights, build_skin
 
@@ -115,9 +115,13 @@ def _file_numbers(method):
 class XScene:
     @_file_numbers
     def __init__(self, xf, set_name: str | None = None, texture_loader=None,
-                 skin_method: SkinMethod | str = SkinMethod.VERTEX_SHADER,
+                 skin_method: SkinMethod | str | None = None,
                  ticks_per_second: float | None = None):
-        self.skin_method = SkinMethod.parse(skin_method, "skinning method")
+        # None: the vertex shader, or software where a skeleton is too big for a GPU palette (as
+        # the SDK sample fell back to software vertex processing past the hardware's palette)
+        self._asked = None if skin_method is None else SkinMethod.parse(skin_method, "skinning method")
+        self.skin_method = self._asked or SkinMethod.VERTEX_SHADER
+        self._too_big: list[str] = []
         from xframe.xfile.textures import read_texture
 
         self.xf = xf
@@ -161,6 +165,10 @@ class XScene:
         # a mesh hangs on the frame object holding it (its frame may be unnamed)
         frame_of = {id(m): frame_index[id(f)] for f, _ in xf.walk_frames() for m in f.meshes}
         self.meshes = [self._expand(m, frame_of.get(id(m), 0), mat_index) for m in xf.meshes]
+        if self._too_big:
+            self.skin_method = SkinMethod.SOFTWARE
+            warn(f"{xf.source}:{self._too_big[0]}: skinned in software"
+                 + (f" (and {len(self._too_big) - 1} more meshes)" if len(self._too_big) > 1 else ""))
 
     def _expand(self, m, frame: int, mat_index) -> XMesh:
         corners = triangle_corners(m)
@@ -200,6 +208,11 @@ class XScene:
                                      unbound_frame=frame)
             except SkinError as exc:
                 raise InputError(f"{self.xf.source}:{m.position}: mesh {xm.name!r}: {exc}") from None
+            why = too_many_bones(xm.name, len(xm.skin.bone_names))
+            if why and self._asked is None:
+                self._too_big.append(f"{m.position}: {why.split('; ')[0]}")
+            elif why and self._asked is not SkinMethod.SOFTWARE:
+                raise InputError(f"{self.xf.source}:{m.position}: {why}")
             st = xm.skin.stats
             if st.vertices_over_limit:
                 log.info("%s: mesh %r: %d vertices had more than 4 influences; largest weight dropped %.4f",

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from enum import Enum
 
+from xframe import layouts
 from xframe.errors import InputError
 
 
@@ -22,3 +23,12 @@ class SkinMethod(str, Enum):
 
     def __str__(self) -> str:
         return self.value
+
+
+def too_many_bones(mesh: str, bone_count: int) -> str | None:
+    """Why `mesh` cannot be skinned by a GPU method (None: it can): its palette must fit one
+    64 KiB uniform binding (layouts.MAX_BONES bones); SOFTWARE skins any number."""
+    if bone_count <= layouts.MAX_BONES:
+        return None
+    return (f"skinned mesh {mesh!r}: {bone_count} bones, more than the {layouts.MAX_BONES} a GPU "
+            "palette holds; skin it in software (--skinning software)")

@@ -24,6 +24,7 @@ numpy's float parser; a malformed number is then located run by run for the erro
 """
 from __future__ import annotations
 
+import itertools
 import os
 import re
 import threading
@@ -207,7 +208,7 @@ def _fast_chunk(pieces: list):
     # in a comprehension: np.split's Python loop cost ~4 us a piece, tiny.x has 142 a load)
     offsets = np.cumsum([len(_PAD)] + [len(p) + 1 for p in pieces[:-1]])
     bounds = [0, *np.searchsorted(starts, offsets[1:]).tolist(), n]
-    return [values[a:b] for a, b in zip(bounds, bounds[1:])]
+    return [values[a:b] for a, b in itertools.pairwise(bounds)]
 
 
 def _first_words(pair, lanes, value, e, points: bool):

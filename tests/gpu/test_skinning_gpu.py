@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import re
+import warnings
 
 import numpy as np
 import pytest
@@ -258,14 +259,74 @@ def test_crowd_past_one_palette_binding_dispatches_per_run(gpu):
             assert_matches_reference(read(crowd.characters[k]), mesh, idx, w, pals[k])
 
 
-def test_more_bones_than_a_palette_binding_holds_is_a_clear_error(gpu):
+def test_more_bones_than_a_palette_binding_holds_skins_in_software_only(gpu):
     from xframe.errors import InputError
 
     rng = np.random.default_rng(2)
     mesh, idx, w = random_mesh(rng, 20, 3)
-    with pytest.raises(InputError, match=f"{layouts.MAX_BONES + 1} bones, more than the {layouts.MAX_BONES}"):
-        SkinnedMeshGpu(gpu, mesh, idx, w, layouts.MAX_BONES + 1)
-    SkinnedMeshGpu(gpu, mesh, idx, w, layouts.MAX_BONES)  # the limit itself fits
+    SkinnedMeshGpu(gpu, mesh, idx, w, layouts.MAX_BONES).upload_palette(random_palette(rng, layouts.MAX_BONES))
+    big = SkinnedMeshGpu(gpu, mesh, idx, w, layouts.MAX_BONES + 1)
+    msg = f"{layouts.MAX_BONES + 1} bones, more than the {layouts.MAX_BONES} a GPU palette holds"
+    with pytest.raises(InputError, match=msg):
+        big.upload_palette(random_palette(rng, layouts.MAX_BONES + 1))
+    with pytest.raises(InputError, match=msg):
+        _ = big.palette_group
+    with pytest.raises(InputError, match=msg):
+        big.crowd.dispatch_bound(_RecordingPass())
+    big.upload_software(mesh.positions, mesh.normals)  # SOFTWARE skins any number of bones
+    np.testing.assert_array_equal(read_back_output(big)[:, :3], mesh.positions)
+
+
+def _many_bones_x(path, bones: int) -> None:
+    """A strip of `bones` vertices, vertex i weighted 1.0 to frame B<i>."""
+    eye = ",".join(["1.0", "0.0", "0.0", "0.0", "0.0"] * 3 + ["1.0"]) + ";;"
+    frames = "".join(f"  Frame B{i} {{ FrameTransformMatrix {{ {eye} }} }}\n" for i in range(bones))
+    verts = ",\n".join(f"    {i * 0.01:.2f};{(i % 2) * 0.1:.1f};0.0;" for i in range(bones)) + ";"
+    faces = ",\n".join(f"    3;{i},{i + 1},{i + 2};" for i in range(bones - 2)) + ";"
+    normals = ",\n".join("    0.0;0.0;-1.0;" for _ in range(bones)) + ";"
+    weights = "".join(f'    SkinWeights {{ "B{i}"; 1; {i}; 1.0; {eye} }}\n' for i in range(bones))
+    path.write_text(f"""xof 0303txt 0032
+Frame Root {{
+{frames}  Mesh Strip {{
+    {bones};
+{verts}
+    {bones - 2};
+{faces}
+    MeshNormals {{ {bones};
+{normals}
+      {bones - 2};
+{faces}
+    }}
+    XSkinMeshHeader {{ 1; 3; {bones}; }}
+{weights}  }}
+}}
+""")
+
+
+def test_a_skeleton_too_big_for_the_gpu_is_skinned_in_software_or_refused_when_asked_for(gpu, tmp_path, capsys):
+    """The default falls back to software with a warning (the SDK sample's software vertex
+    processing past the hardware palette); a GPU method asked for is refused, naming the place."""
+    from xframe.apps.cli import main
+
+    x, out = tmp_path / "bones.x", tmp_path / "bones.png"
+    _many_bones_x(x, layouts.MAX_BONES + 1)
+    too_many = f"{layouts.MAX_BONES + 1} bones, more than the {layouts.MAX_BONES} a GPU palette holds"
+    for method in ("vertex-shader", "compute"):
+        assert main(["capture", str(x), "--out", str(out), "--size", "64x48", "--skinning", method]) == 2
+        err = capsys.readouterr().err
+        assert f"{x}:{layouts.MAX_BONES + 4}:3: skinned mesh 'Strip': {too_many}" in err, err
+        assert "--skinning software" in err and "Traceback" not in err
+        assert not out.exists()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        assert main(["capture", str(x), "--out", str(out), "--size", "64x48"]) == 0
+    # the CLI prints warnings as "warning: ..." lines where it handles them itself
+    said = capsys.readouterr().err + "".join(str(w.message) for w in caught)
+    assert f"{x}:{layouts.MAX_BONES + 4}:3: skinned mesh 'Strip': {too_many}: skinned in software" in said
+    assert out.is_file()
+    out.unlink()
+    assert main(["capture", str(x), "--out", str(out), "--size", "64x48", "--skinning", "software"]) == 0
+    assert out.is_file()
 
 
 class _RecordingPass:
