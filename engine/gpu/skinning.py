@@ -301,12 +301,12 @@ class SkinnedMeshGpu:
         self.crowd.upload_software(self.slot, positions, normals)
 
     def dispatch(self, cpass) -> None:
-        """COMPUTE: skin this character's crowd (one dispatch for all of it) inside a compute pass."""
+        """COMPUTE: skin this character's crowd (a dispatch per palette binding's run) inside a compute pass."""
         self.crowd.dispatch(cpass)
 
 
 def dispatch_all(cpass, crowds: Sequence[SkinnedCrowdGpu]) -> None:
-    """COMPUTE for many crowds in one compute pass: the pipeline is set once, one dispatch each."""
+    """COMPUTE for many crowds in one compute pass: the pipeline is set once, then each crowd's runs."""
     if crowds:
         cpass.set_pipeline(skin_compute_pipeline(crowds[0].ctx))
         for c in crowds:

@@ -3,7 +3,8 @@ that draws them, a compute pass that pre-skins them (COMPUTE), and each frame's 
 vertex uploads.
 
 Characters of one mesh and skin form one crowd (xframe.gpu.skinning): shared vertex, influence
-and index buffers, one palette write and one dispatch a frame. SkinnedMeshPass is MeshPass's
+and index buffers, one palette write a frame and one dispatch per palette binding's run of
+characters (xframe.gpu.skinning). SkinnedMeshPass is MeshPass's
 sibling for them: VERTEX_SHADER draws through forward.wgsl's SKINNED variant; COMPUTE and
 SOFTWARE draw each character's skinned output buffer through the plain forward pipeline. Other
 techniques draw the characters again (planar shadows, a mirror) through `pass_for`.
@@ -127,7 +128,7 @@ class Skinning(Technique):
                 if why:
                     raise InputError(why)
         # characters of one mesh and skin form one crowd: shared vertex, influence and index
-        # buffers, one palette write and one dispatch a frame
+        # buffers, one palette write a frame and a dispatch per palette binding's run
         groups: dict[tuple, list[int]] = {}
         for k, b in enumerate(scene.skins):
             groups.setdefault((b.mesh, id(b.indices), id(b.weights)), []).append(k)
