@@ -4,10 +4,9 @@ vertex uploads.
 
 Characters of one mesh and skin form one crowd (xframe.gpu.skinning): shared vertex, influence
 and index buffers, one palette write a frame and one dispatch per palette binding's run of
-characters (xframe.gpu.skinning). SkinnedMeshPass is MeshPass's
-sibling for them: VERTEX_SHADER draws through forward.wgsl's SKINNED variant; COMPUTE and
-SOFTWARE draw each character's skinned output buffer through the plain forward pipeline. Other
-techniques draw the characters again (planar shadows, a mirror) through `pass_for`.
+characters. SkinnedMeshPass is MeshPass's sibling for them: VERTEX_SHADER draws through
+forward.wgsl's SKINNED variant; COMPUTE and SOFTWARE draw each character's skinned output buffer
+through the plain forward pipeline. Other techniques draw the characters again (planar shadows, a mirror) through `pass_for`.
 """
 from __future__ import annotations
 
