@@ -40,7 +40,8 @@ def face_directions(n: int, dtype=np.float64) -> np.ndarray:
         np.stack([sc, one, tc], -1), np.stack([sc, -one, -tc], -1),
         np.stack([sc, -tc, one], -1), np.stack([-sc, -tc, -one], -1),
     ])
-    return dirs / np.sqrt(np.einsum("...i,...i->...", dirs, dirs))[..., None]
+    # every face's texel (i, j) is as far from the centre: one length for all six
+    return dirs * (1.0 / np.sqrt(1.0 + sc * sc + tc * tc))[None, :, :, None]
 
 
 def _to_srgb8(linear: np.ndarray) -> np.ndarray:
@@ -54,21 +55,28 @@ def gradient_sky(name: str = "sky", size: int = 256, zenith=(0.10, 0.25, 0.60), 
     """A clear day: zenith to horizon gradient, a darker ground below the horizon, and a sun with
     a glow where the light comes from (sun_direction is where the light travels). Linear colours."""
     d = face_directions(size, np.float32)  # float32 throughout: made at every load
-    up = d[..., 1:2]
+    up = d[..., 1]
     t = np.clip(up, 0.0, 1.0) ** 0.6
-    f4 = np.float32
-    sky = np.asarray(horizon, f4) * (1 - t) + np.asarray(zenith, f4) * t
     below = np.clip(-up * 8.0, 0.0, 1.0)  # a short fade under the horizon
-    rgb = sky * (1 - below) + np.asarray(ground, f4) * below
     to_sun = -np.asarray(sun_direction, np.float32)
     to_sun /= np.linalg.norm(to_sun)
-    cos = np.clip(d @ to_sun, -1.0, 1.0)[..., None]
+    cos = np.clip(d @ to_sun, -1.0, 1.0)
     inner, outer = np.cos(np.radians(1.6)), np.cos(np.radians(2.4))
     disc = np.clip((cos - outer) / (inner - outer), 0.0, 1.0)  # a soft edge, not texel steps
     with np.errstate(under="ignore"):  # the glow's tail rounds to 0 in float32, as it should
         glow = 0.35 * np.clip(cos, 0.0, 1.0) ** 24 + disc
-    rgb = rgb + np.asarray(sun_color, f4) * glow * (up > -0.02)
-    faces = np.concatenate([_to_srgb8(rgb), np.full(rgb.shape[:-1] + (1,), 255, np.uint8)], axis=-1)
+    # each texel a blend of four colours: one (texels, 4) x (4, 3) product instead of a pass
+    # over (texels, 3) per term (the sky is made at every load of a scene with one)
+    weights = np.empty(up.shape + (4,), np.float32)
+    weights[..., 0] = (1 - t) * (1 - below)  # horizon
+    weights[..., 1] = t * (1 - below)  # zenith
+    weights[..., 2] = below  # ground
+    weights[..., 3] = glow * (up > -0.02)  # sun
+    colors = np.asarray([horizon, zenith, ground, sun_color], np.float32)
+    rgb = weights @ colors
+    faces = np.empty(up.shape + (4,), np.uint8)
+    faces[..., :3] = _to_srgb8(rgb)
+    faces[..., 3] = 255
     return Sky(name, faces)
 
 
