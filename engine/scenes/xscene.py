@@ -271,6 +271,8 @@ class XScene:
                     self._slots.append((xm, len(skins) - 1))
                 else:
                     self._slots.append((xm, None))
+        rigid = [(k, xm.frame) for k, (xm, b) in enumerate(self._slots) if b is None]
+        self._rigid = tuple(np.array(c, np.intp).reshape(-1) for c in (zip(*rigid) if rigid else ((), ())))
         scene = DrawList.place(meshes, self.materials, placed, self.auto_camera(framing, placed),
                                light=Light(direction=(0.3, -0.8, 0.6)), clear_color=(0.3, 0.35, 0.45, 1.0),
                                skins=skins, skin_method=self.skin_method)
@@ -293,10 +295,11 @@ class XScene:
         locals_ = self.controller.local_matrices()
         worlds = self.hierarchy.world_matrices(locals_)
         self.posed = (locals_, worlds)
+        slots, frames = self._rigid
+        scene.worlds[slots] = worlds[frames]  # every rigid instance at once (static.x: 202)
         done = {}
         for k, (xm, b) in enumerate(self._slots):
             if b is None:
-                scene.worlds[k] = worlds[xm.frame]
                 continue
             binding = scene.skins[b]
             if id(xm) not in done:
