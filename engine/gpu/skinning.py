@@ -12,8 +12,8 @@ SOFTWARE       the NumPy reference's result written into that same output buffer
 Characters of one mesh form a SkinnedCrowdGpu: one palette buffer, one output buffer, one
 dispatch for each run of them that one palette binding holds. Every GPU object is made at load
 time; a frame writes the palettes (one queue.write_buffer per crowd into an existing buffer) and
-dispatches. A skeleton of more bones than a binding holds is skinned by SOFTWARE only. Both GPU methods call
-skin_vertex() from shaders/common/skinning.wgsl, so they draw the same pixels;
+dispatches. A skeleton of more bones than a binding holds is skinned by SOFTWARE only. Both
+GPU methods call skin_vertex() from shaders/common/skinning.wgsl, so they draw the same pixels;
 read_back_vertex_shader() and read_back_compute() return what each computed, for checks against
 the CPU reference. The pass that draws characters is xframe.passes.skinning's SkinnedMeshPass.
 """
@@ -25,8 +25,7 @@ import numpy as np
 import wgpu
 from xframe import layouts
 from xframe.drawlist import MeshData
-from xframe.errors import InputError
-from xframe.skin.methods import too_many_bones
+from xframe.skin.methods import require_gpu_palette
 
 COMPUTE_SHADER = "passes/skin_compute.wgsl"
 READBACK_SHADER = "passes/skin_readback.wgsl"
@@ -189,9 +188,12 @@ class SkinnedCrowdGpu:
             self.runs.append((first, min(self.per_binding, self.count - first), group, params_buffer))
 
     # --- per frame ----------------------------------------------------------------------------
+    def require_palette(self) -> None:
+        """InputError when the crowd has no palette (too many bones for a GPU method)."""
+        require_gpu_palette(self.geometry.mesh.name, self.geometry.bone_count)
+
     def _set_palette(self, k: int, palette) -> None:
-        if not self.per_binding:
-            raise InputError(too_many_bones(self.geometry.mesh.name, self.geometry.bone_count))
+        self.require_palette()
         pal = np.asarray(palette)
         shape = (self.geometry.bone_count, 4, 4)
         if pal.shape != shape:
@@ -227,8 +229,7 @@ class SkinnedCrowdGpu:
 
     def dispatch_bound(self, cpass) -> None:
         """dispatch() without setting the pipeline: after skin_compute_pipeline() is set."""
-        if not self.per_binding:
-            raise InputError(too_many_bones(self.geometry.mesh.name, self.geometry.bone_count))
+        self.require_palette()
         if self.workgroups:
             for _, count, group, _ in self.runs:
                 cpass.set_bind_group(layouts.GROUP_SKIN, group)
@@ -279,8 +280,7 @@ class SkinnedMeshGpu:
     @property
     def palette_group(self):
         """The palette binding of this character's rows (the VERTEX_SHADER method)."""
-        if not self.crowd.per_binding:
-            raise InputError(too_many_bones(self.geometry.mesh.name, self.bone_count))
+        self.crowd.require_palette()
         return self.crowd.palette_groups[self.slot]
 
     @property
@@ -301,12 +301,14 @@ class SkinnedMeshGpu:
         self.crowd.upload_software(self.slot, positions, normals)
 
     def dispatch(self, cpass) -> None:
-        """COMPUTE: skin this character's crowd (a dispatch per palette binding's run) inside a compute pass."""
+        """COMPUTE: skin this character's crowd (a dispatch per palette binding's run) inside a
+        compute pass."""
         self.crowd.dispatch(cpass)
 
 
 def dispatch_all(cpass, crowds: Sequence[SkinnedCrowdGpu]) -> None:
-    """COMPUTE for many crowds in one compute pass: the pipeline is set once, then each crowd's runs."""
+    """COMPUTE for many crowds in one compute pass: the pipeline is set once, then each crowd's
+    runs."""
     if crowds:
         cpass.set_pipeline(skin_compute_pipeline(crowds[0].ctx))
         for c in crowds:

@@ -6,7 +6,8 @@ Characters of one mesh and skin form one crowd (xframe.gpu.skinning): shared ver
 and index buffers, one palette write a frame and one dispatch per palette binding's run of
 characters. SkinnedMeshPass is MeshPass's sibling for them: VERTEX_SHADER draws through
 forward.wgsl's SKINNED variant; COMPUTE and SOFTWARE draw each character's skinned output buffer
-through the plain forward pipeline. Other techniques draw the characters again (planar shadows, a mirror) through `pass_for`.
+through the plain forward pipeline. Other techniques draw the characters again (planar shadows,
+a mirror) through `pass_for`.
 """
 from __future__ import annotations
 
@@ -15,7 +16,6 @@ from dataclasses import dataclass
 
 import wgpu
 from xframe import layouts
-from xframe.errors import InputError
 from xframe.gpu.pipelines import state_pipeline
 from xframe.gpu.scene import DEPTH_FORMAT, RENDER_ENTRIES, SceneGpu, ViewUniforms
 from xframe.gpu.skinning import (
@@ -29,7 +29,7 @@ from xframe.graph import BufferDesc
 from xframe.passes.base import ORDER_SKINNED, Layer, Setup, Technique
 from xframe.passes.meshes import SHADER, MeshPass, forward_defines
 from xframe.renderstate import RenderState
-from xframe.skin.methods import SkinMethod, too_many_bones
+from xframe.skin.methods import SkinMethod, require_gpu_palette
 
 SKINNED_VERTICES = "skinned-vertices"  # the graph's name for the crowds' output buffers
 
@@ -123,9 +123,7 @@ class Skinning(Technique):
         self.scene, self.method = scene, SkinMethod(scene.skin_method)
         if self.method is not SkinMethod.SOFTWARE:
             for b in scene.skins:
-                why = too_many_bones(scene.meshes[b.mesh].name, len(b.palette))
-                if why:
-                    raise InputError(why)
+                require_gpu_palette(scene.meshes[b.mesh].name, len(b.palette))
         # characters of one mesh and skin form one crowd: shared vertex, influence and index
         # buffers, one palette write a frame and a dispatch per palette binding's run
         groups: dict[tuple, list[int]] = {}

@@ -23,7 +23,7 @@ from xframe.drawlist import Camera, DrawList, Light, Material, MeshData, SkinBin
 from xframe.errors import InputError, warn
 from xframe.pose.hierarchy import Hierarchy
 from xframe.pose.palette import palette
-from xframe.skin.methods import SkinMethod, too_many_bones
+from xframe.skin.methods import SOFTWARE_HINT, SkinMethod, too_many_bones
 from xframe.skin.software import skin_vertices
 from xframe.skin.weights import SkinError, SkinWeights, build_skin
 
@@ -210,9 +210,9 @@ class XScene:
                 raise InputError(f"{self.xf.source}:{m.position}: mesh {xm.name!r}: {exc}") from None
             why = too_many_bones(xm.name, len(xm.skin.bone_names))
             if why and self._asked is None:
-                self._too_big.append(f"{m.position}: {why.split('; ')[0]}")
+                self._too_big.append(f"{m.position}: {why}")
             elif why and self._asked is not SkinMethod.SOFTWARE:
-                raise InputError(f"{self.xf.source}:{m.position}: {why}")
+                raise InputError(f"{self.xf.source}:{m.position}: {why}; {SOFTWARE_HINT}")
             st = xm.skin.stats
             if st.vertices_over_limit:
                 log.info("%s: mesh %r: %d vertices had more than 4 influences; largest weight dropped %.4f",
@@ -271,8 +271,10 @@ class XScene:
                     self._slots.append((xm, len(skins) - 1))
                 else:
                     self._slots.append((xm, None))
-        rigid = [(k, xm.frame) for k, (xm, b) in enumerate(self._slots) if b is None]
-        self._rigid = tuple(np.array(c, np.intp).reshape(-1) for c in (zip(*rigid) if rigid else ((), ())))
+        # pose() sets the rigid instances' worlds in one gather and walks only the skinned ones
+        self._rigid = (np.array([k for k, (_, b) in enumerate(self._slots) if b is None], np.intp),
+                       np.array([xm.frame for xm, b in self._slots if b is None], np.intp))
+        self._skinned = [(xm, b) for xm, b in self._slots if b is not None]
         scene = DrawList.place(meshes, self.materials, placed, self.auto_camera(framing, placed),
                                light=Light(direction=(0.3, -0.8, 0.6)), clear_color=(0.3, 0.35, 0.45, 1.0),
                                skins=skins, skin_method=self.skin_method)
@@ -298,9 +300,7 @@ class XScene:
         slots, frames = self._rigid
         scene.worlds[slots] = worlds[frames]  # every rigid instance at once (static.x: 202)
         done = {}
-        for k, (xm, b) in enumerate(self._slots):
-            if b is None:
-                continue
+        for xm, b in self._skinned:
             binding = scene.skins[b]
             if id(xm) not in done:
                 done[id(xm)] = (palette(worlds, xm.skin.bone_frames, xm.skin.offsets),

@@ -25,10 +25,19 @@ class SkinMethod(str, Enum):
         return self.value
 
 
+SOFTWARE_HINT = "skin it in software (--skinning software)"
+
+
 def too_many_bones(mesh: str, bone_count: int) -> str | None:
     """Why `mesh` cannot be skinned by a GPU method (None: it can): its palette must fit one
     64 KiB uniform binding (layouts.MAX_BONES bones); SOFTWARE skins any number."""
     if bone_count <= layouts.MAX_BONES:
         return None
-    return (f"skinned mesh {mesh!r}: {bone_count} bones, more than the {layouts.MAX_BONES} a GPU "
-            "palette holds; skin it in software (--skinning software)")
+    return f"skinned mesh {mesh!r}: {bone_count} bones, more than the {layouts.MAX_BONES} a GPU palette holds"
+
+
+def require_gpu_palette(mesh: str, bone_count: int) -> None:
+    """InputError (naming SOFTWARE_HINT) when a GPU method cannot skin `mesh`."""
+    why = too_many_bones(mesh, bone_count)
+    if why:
+        raise InputError(f"{why}; {SOFTWARE_HINT}")
