@@ -2,7 +2,6 @@
 and its controls map onto D3D9 render states."""
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -361,14 +360,12 @@ def test_skinning_method_switches_live(gpu):
 def test_a_gpu_method_the_skeleton_is_too_big_for_keeps_the_method(gpu, tmp_path):
     import warnings
 
+    from many_bones import many_bones_x
     from xframe import layouts
     from xframe.skin.methods import SkinMethod
 
-    sys.path.insert(0, str(Path(__file__).resolve().parent / "gpu"))
-    from test_skinning_gpu import _many_bones_x
-
     x = tmp_path / "bones.x"
-    _many_bones_x(x, layouts.MAX_BONES + 1)
+    many_bones_x(x, layouts.MAX_BONES + 1)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the fallback's warning: tests/gpu/test_skinning_gpu.py
         v = _Viewer(gpu, str(x), 640, 700)

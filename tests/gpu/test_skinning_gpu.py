@@ -277,39 +277,14 @@ def test_more_bones_than_a_palette_binding_holds_skins_in_software_only(gpu):
     np.testing.assert_array_equal(read_back_output(big)[:, :3], mesh.positions)
 
 
-def _many_bones_x(path, bones: int) -> None:
-    """A strip of `bones` vertices, vertex i weighted 1.0 to frame B<i>."""
-    eye = ",".join(["1.0", "0.0", "0.0", "0.0", "0.0"] * 3 + ["1.0"]) + ";;"
-    frames = "".join(f"  Frame B{i} {{ FrameTransformMatrix {{ {eye} }} }}\n" for i in range(bones))
-    verts = ",\n".join(f"    {i * 0.01:.2f};{(i % 2) * 0.1:.1f};0.0;" for i in range(bones)) + ";"
-    faces = ",\n".join(f"    3;{i},{i + 1},{i + 2};" for i in range(bones - 2)) + ";"
-    normals = ",\n".join("    0.0;0.0;-1.0;" for _ in range(bones)) + ";"
-    weights = "".join(f'    SkinWeights {{ "B{i}"; 1; {i}; 1.0; {eye} }}\n' for i in range(bones))
-    path.write_text(f"""xof 0303txt 0032
-Frame Root {{
-{frames}  Mesh Strip {{
-    {bones};
-{verts}
-    {bones - 2};
-{faces}
-    MeshNormals {{ {bones};
-{normals}
-      {bones - 2};
-{faces}
-    }}
-    XSkinMeshHeader {{ 1; 3; {bones}; }}
-{weights}  }}
-}}
-""")
-
-
 def test_a_skeleton_too_big_for_the_gpu_is_skinned_in_software_or_refused_when_asked_for(gpu, tmp_path, capsys):
     """The default falls back to software with a warning (the SDK sample's software vertex
     processing past the hardware palette); a GPU method asked for is refused, naming the place."""
+    from many_bones import many_bones_x
     from xframe.apps.cli import main
 
     x, out = tmp_path / "bones.x", tmp_path / "bones.png"
-    _many_bones_x(x, layouts.MAX_BONES + 1)
+    many_bones_x(x, layouts.MAX_BONES + 1)
     too_many = f"{layouts.MAX_BONES + 1} bones, more than the {layouts.MAX_BONES} a GPU palette holds"
     for method in ("vertex-shader", "compute"):
         assert main(["capture", str(x), "--out", str(out), "--size", "64x48", "--skinning", method]) == 2
