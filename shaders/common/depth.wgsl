@@ -9,3 +9,11 @@ fn w_buffer_depth(frag: vec4f) -> f32 {
   return clamp(d + {{DEPTH_BIAS}} + {{SLOPE_BIAS}} * slope, 0.0, 1.0);
 }
 #endif
+
+// A fragment stage's output: the colour, and its own depth under D3DZB_USEW
+struct FsOut {
+  @location(0) color: vec4f,
+#ifdef DEPTH_W
+  @builtin(frag_depth) depth: f32,
+#endif
+};

@@ -127,13 +127,6 @@ fn vs_main(@location(0) pos: vec3f, @location(1) normal: vec3f, @location(2) uv:
   return out;
 }
 
-struct FsOut {
-  @location(0) color: vec4f,
-#ifdef DEPTH_W
-  @builtin(frag_depth) depth: f32,
-#endif
-};
-
 @fragment
 fn fs_main(in: FsIn) -> FsOut {
   var out: FsOut;

@@ -34,13 +34,6 @@ fn vs_main(@builtin(vertex_index) v: u32, @builtin(instance_index) i: u32) -> Sp
   return out;
 }
 
-struct FsOut {
-  @location(0) color: vec4f,
-#ifdef DEPTH_W
-  @builtin(frag_depth) depth: f32,
-#endif
-};
-
 @fragment
 fn fs_main(in: SpriteOut) -> FsOut {
   var out: FsOut;
