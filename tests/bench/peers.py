@@ -33,6 +33,9 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 STATIC_CAMERA = "0,9,-22,0,3,0,60"  # the peers' camera (peers/README.md)
+# tries of a case per round: Panda3D 1.10.16 loses tiny.x's animation in some processes (an
+# IndexError in its Actor; with PYTHONHASHSEED=1 every time), which cost whole rounds before
+ATTEMPTS = 3
 
 
 def _json_lines(out: str) -> list[dict]:
@@ -110,11 +113,17 @@ def main(argv=None) -> int:
                     continue
                 if name == "demo gpu" or name == "panda3d first frame":
                     continue  # read from the same process as their partner row below
-                try:
-                    out, wall = _run(cmd)
-                except RuntimeError as exc:  # a peer that fails now and then (Panda3D's loader has)
-                    print(f"note: {name} failed this round: {str(exc)[-300:]}", file=sys.stderr)
+                got = None
+                for attempt in range(1, ATTEMPTS + 1):
+                    try:
+                        got = _run(cmd)
+                        break
+                    except RuntimeError as exc:  # a peer that fails now and then (Panda3D's Actor has)
+                        print(f"note: {name} failed (attempt {attempt} of {ATTEMPTS} this round): "
+                              f"{str(exc)[-300:]}", file=sys.stderr)
+                if got is None:
                     continue
+                out, wall = got
                 rows = _json_lines(out)
                 if pick is None:
                     results.setdefault(name, []).append(wall)
