@@ -7,6 +7,13 @@ increments it (STENCILFUNC EQUAL, STENCILPASS INCRSAT). So a shadow never floats
 of its receiver, and where shadows overlap, or a flattened caster covers a pixel with several
 of its own triangles, the pixel is darkened once, not twice. No wgpu here: the renderer turns
 these states and matrices into passes (engine/render.py).
+
+Because a pixel is darkened once however many flattened triangles cover it, a closed caster's
+shadow needs only the triangles that face one way: every line along the light through a closed
+surface enters it once for each time it leaves, so the triangles facing the light alone cover
+its whole shadow. Such casters are drawn with back faces culled (`closed_mesh`), which halves
+the triangles lavapipe sets up and rasterises for them; an open mesh (a plane, a sheet) keeps
+both faces, since its back faces cast shadow too.
 """
 from __future__ import annotations
 
@@ -67,12 +74,38 @@ def receiver_state(base: RenderState) -> RenderState:
                     STENCILREF=STENCIL_RECEIVER)
 
 
-def shadow_state(base: RenderState) -> RenderState:
+def shadow_state(base: RenderState, closed: bool = False) -> RenderState:
     """`base` (fog and clip planes reach the shadow too) plus: blend over marked pixels once, no
-    depth write, both faces, biased depth. The scene's alpha test is not the shadow's: its alpha
-    is its opacity."""
+    depth write, biased depth; both faces, or for `closed` casters the scene's own culling (either
+    half of a closed surface covers its shadow). The scene's alpha test is not the shadow's: its
+    alpha is its opacity."""
     return base.set(ZWRITEENABLE=False, ALPHATESTENABLE=False, ALPHABLENDENABLE=True, SRCBLEND="SRCALPHA",
                     DESTBLEND="INVSRCALPHA",
-                    CULLMODE="NONE", STENCILENABLE=True, STENCILFUNC="EQUAL", STENCILREF=STENCIL_RECEIVER,
+                    CULLMODE=base.CULLMODE if closed else "NONE", STENCILENABLE=True, STENCILFUNC="EQUAL",
+                    STENCILREF=STENCIL_RECEIVER,
                     STENCILPASS="INCRSAT", STENCILFAIL="KEEP", STENCILZFAIL="KEEP",
                     DEPTHBIAS=DEPTH_BIAS, SLOPESCALEDEPTHBIAS=SLOPE_BIAS)
+
+
+WELD = 2.0 ** -20  # of the mesh's extent: positions closer than this are one point
+
+
+def closed_mesh(positions: np.ndarray, indices: np.ndarray) -> bool:
+    """Whether the triangles form closed surfaces: once coincident positions are welded (UV and
+    normal seams duplicate them), every edge is used once in each direction. Degenerate
+    triangles (a pole's fan after welding) are left out; a mesh without triangles is not closed."""
+    p = np.asarray(positions, np.float64).reshape(-1, 3)
+    t = np.asarray(indices, np.int64).reshape(-1, 3)
+    if not len(t) or not len(p):
+        return False
+    extent = float(np.max(p.max(0) - p.min(0))) or 1.0
+    grid = np.round(p / (extent * WELD)).astype(np.int64)
+    _, weld = np.unique(grid, axis=0, return_inverse=True)
+    t = weld.reshape(-1)[t]
+    t = t[(t[:, 0] != t[:, 1]) & (t[:, 1] != t[:, 2]) & (t[:, 2] != t[:, 0])]
+    if not len(t):
+        return False
+    n = np.int64(len(p))
+    a, b = t.reshape(-1), np.roll(t, -1, axis=1).reshape(-1)
+    edges, reverse = np.sort(a * n + b), np.sort(b * n + a)
+    return not np.any(edges[1:] == edges[:-1]) and np.array_equal(edges, reverse)

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from xframe.passes.base import ORDER_RECEIVERS, ORDER_SHADOWS, Layer, Setup, Technique
 from xframe.passes.meshes import MeshPass
-from xframe.shadows import receiver_state, shadow_state
+from xframe.shadows import closed_mesh, receiver_state, shadow_state
 
 
 class PlanarShadows(Technique):
@@ -23,13 +23,18 @@ class PlanarShadows(Technique):
     def layers(self, s: Setup, wrap) -> list[Layer]:
         scene, sg = s.scene, s.scene_gpu
         skinned = {b.instance: k for k, b in enumerate(scene.skins)}
-        rigid, flat_skinned = [], []
+        closed = {}  # mesh index -> closed_mesh, once per mesh
+        rigid = {False: [], True: []}  # by whether the caster is closed
+        flat_skinned = {False: [], True: []}
         for sh, start in zip(scene.shadows, sg.shadow_slots):
             for k, c in enumerate(sh.casters):
+                mesh = scene.instances[c].mesh
+                if mesh not in closed:
+                    closed[mesh] = closed_mesh(scene.meshes[mesh].positions, scene.meshes[mesh].indices)
                 if c in skinned:
-                    flat_skinned.append((skinned[c], sh.material, start + k))
+                    flat_skinned[closed[mesh]].append((skinned[c], sh.material, start + k))
                 else:
-                    rigid.append((sh.material, scene.instances[c].mesh, start + k))
+                    rigid[closed[mesh]].append((sh.material, mesh, start + k))
 
         def receivers(st):
             return wrap(receiver_state(st))
@@ -37,16 +42,23 @@ class PlanarShadows(Technique):
         def shadows(st):
             return wrap(shadow_state(st))
 
+        def closed_shadows(st):
+            return wrap(shadow_state(st, closed=True))
+
         plain = s.base
         out = [Layer("receivers", ORDER_RECEIVERS, MeshPass(sg, *s.formats(), state=receivers(plain), draws=[
                    (scene.instances[i].material, scene.instances[i].mesh, i) for i in self.receivers]), receivers),
-               Layer("shadows", ORDER_SHADOWS, MeshPass(sg, *s.formats(), state=shadows(plain), draws=rigid), shadows)]
-        if flat_skinned:  # the skinning technique is there: these casters are skinned
-            from xframe.passes.skinning import SkinnedDraw
+               Layer("shadows", ORDER_SHADOWS, MeshPass(sg, *s.formats(), state=shadows(plain), draws=rigid[False]),
+                     shadows)]
+        if rigid[True]:
+            out.append(Layer("shadows-closed", ORDER_SHADOWS, MeshPass(sg, *s.formats(), state=closed_shadows(plain),
+                                                                       draws=rigid[True]), closed_shadows))
+        for is_closed, fn, name in ((False, shadows, "skinned-shadows"), (True, closed_shadows, "skinned-shadows-closed")):
+            if flat_skinned[is_closed]:  # the skinning technique is there: these casters are skinned
+                from xframe.passes.skinning import SkinnedDraw
 
-            draws = [SkinnedDraw(s.skinned.meshes[j], mat, slot) for j, mat, slot in flat_skinned]
-            out.append(Layer("skinned-shadows", ORDER_SHADOWS + 1, s.skinned.pass_for(s, draws, shadows(plain)),
-                             shadows))
+                draws = [SkinnedDraw(s.skinned.meshes[j], mat, slot) for j, mat, slot in flat_skinned[is_closed]]
+                out.append(Layer(name, ORDER_SHADOWS + 1, s.skinned.pass_for(s, draws, fn(plain)), fn))
         return out
 
 

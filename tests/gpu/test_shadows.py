@@ -8,7 +8,7 @@ import pytest
 from xframe import d3dx
 from xframe.drawlist import Camera, DrawList, Light, Material
 from xframe.scenes import primitives
-from xframe.shadows import light_vector
+from xframe.shadows import closed_mesh, light_vector
 
 W, H = 320, 240
 GROUND, BOX = 204, (200, 30, 30)  # unlit colours as stored in the linear target
@@ -66,7 +66,7 @@ def test_every_ground_pixel_is_lit_or_darkened_exactly_once(renders):
     overlap = shadowed(renders["left"], plain) & shadowed(renders["mid"], plain)
     assert overlap.sum() > 100  # the two shadows do overlap ...
     assert np.all(np.abs(both[overlap][:, 0] - GROUND // 2) <= 1)  # ... and darken once there
-    # and one box's own flattened triangles (front and back, CULLMODE NONE) darken once too
+    # and one box's own flattened triangles darken once too
     assert shadowed(renders["left"], plain).sum() > 200
 
 
@@ -155,6 +155,53 @@ def test_skinned_character_shadow_is_the_same_for_both_gpu_methods(gpu):
     # the character (left of the crate) casts a shadow of its own next to its feet
     assert darker[:, :110].sum() > 30
     assert darker.sum() > 300
+
+
+def test_closed_mesh():
+    box = primitives.box("box")  # 24 vertices: each corner three times, one per face
+    assert closed_mesh(box.positions, box.indices)
+    sphere = primitives.sphere("ball")  # a seam and two poles of coincident vertices
+    assert closed_mesh(sphere.positions, sphere.indices)
+    two = np.concatenate([box.indices, box.indices + len(box.positions)])
+    assert closed_mesh(np.concatenate([box.positions, box.positions + 3.0]), two)
+    for open_mesh in (primitives.quad("q"), primitives.grid("g", tiles=3)):
+        assert not closed_mesh(open_mesh.positions, open_mesh.indices)
+    tris = box.indices.reshape(-1, 3)
+    assert not closed_mesh(box.positions, tris[1:])  # a hole
+    flipped = tris.copy()
+    flipped[0] = flipped[0, ::-1]
+    assert not closed_mesh(box.positions, flipped)  # one triangle wound the wrong way
+    assert not closed_mesh(box.positions, np.zeros(0, np.uint32))
+
+
+def test_closed_casters_draw_one_face_and_the_shadow_is_the_same(gpu, renders, monkeypatch):
+    from xframe.passes import shadows as shadow_pass
+    from xframe.render import SceneRenderer
+    from xframe.targets.offscreen import OffscreenTarget
+
+    target = OffscreenTarget(gpu, W, H, "linear")
+    names = [layer.name for layer in SceneRenderer(gpu, flat_scene(), target.format).layers]
+    assert "shadows-closed" in names  # the boxes are closed: their shadows cull back faces
+    monkeypatch.setattr(shadow_pass, "closed_mesh", lambda positions, indices: False)
+    both_faces = render(gpu, flat_scene())
+    assert np.array_equal(both_faces, renders["both"])
+
+
+def test_an_open_caster_casts_with_either_face_to_the_light(gpu, renders):
+    """A sheet has no other half: drawn with both faces, its shadow is there whichever way it faces."""
+    plain = renders["plain"]
+    areas = []
+    for normal in ((0.0, 0.0, -1.0), (0.0, 0.0, 1.0)):
+        scene = flat_scene(with_shadow=False)
+        scene.meshes.append(primitives.quad("sheet", size=1.5, normal=normal))
+        scene.instances.append(type(scene.instances[0])(len(scene.meshes) - 1, 1))
+        scene.worlds = np.ascontiguousarray(np.concatenate([scene.worlds, d3dx.translation(-1.0, 2.5, 1.5)[None]]))
+        scene.add_planar_shadow((0.0, 1.0, 0.0, 0.0), receivers=[0], casters=[4], opacity=0.5)
+        img = render(gpu, scene)
+        g = ground_mask(plain)
+        assert set(np.unique(img[g][:, 0]).tolist()) <= {GROUND, GROUND // 2, GROUND // 2 + 1}
+        areas.append(int(shadowed(img, plain).sum()))
+    assert areas[0] > 200 and areas[0] == areas[1], areas
 
 
 def test_bad_shadows_are_refused():
