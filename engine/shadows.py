@@ -96,8 +96,8 @@ def closed_mesh(positions: np.ndarray, indices: np.ndarray) -> bool:
     triangles (a pole's fan after welding) are left out; a mesh without triangles is not closed."""
     p = np.asarray(positions, np.float64).reshape(-1, 3)
     t = np.asarray(indices, np.int64).reshape(-1, 3)
-    if not len(t) or not len(p):
-        return False
+    if not len(t) or not len(p) or not np.isfinite(p).all():
+        return False  # nothing to weld reliably: drawn with both faces, which is always right
     extent = float(np.max(p.max(0) - p.min(0))) or 1.0
     grid = np.round(p / (extent * WELD)).astype(np.int64)
     _, weld = np.unique(grid, axis=0, return_inverse=True)

@@ -172,6 +172,10 @@ def test_closed_mesh():
     flipped[0] = flipped[0, ::-1]
     assert not closed_mesh(box.positions, flipped)  # one triangle wound the wrong way
     assert not closed_mesh(box.positions, np.zeros(0, np.uint32))
+    broken = box.positions.copy()
+    broken[0] = np.nan
+    with np.errstate(all="raise"):
+        assert not closed_mesh(broken, box.indices)  # not a surface to judge: both faces
 
 
 def test_closed_casters_draw_one_face_and_the_shadow_is_the_same(gpu, renders, monkeypatch):
