@@ -189,8 +189,11 @@ class SkinnedCrowdGpu:
 
     # --- per frame ----------------------------------------------------------------------------
     def require_palette(self) -> None:
-        """InputError when the crowd has no palette (too many bones for a GPU method)."""
-        require_gpu_palette(self.geometry.mesh.name, self.geometry.bone_count)
+        """InputError when the crowd has no palette (too many bones for a GPU method): per_binding
+        is 0 exactly then (offset alignments are at most 256 bytes), so the per-frame path tests
+        one int and builds the message only when it fails."""
+        if not self.per_binding:
+            require_gpu_palette(self.geometry.mesh.name, self.geometry.bone_count)
 
     def _set_palette(self, k: int, palette) -> None:
         self.require_palette()

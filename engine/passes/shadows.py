@@ -53,12 +53,14 @@ class PlanarShadows(Technique):
         if rigid[True]:
             out.append(Layer("shadows-closed", ORDER_SHADOWS, MeshPass(sg, *s.formats(), state=closed_shadows(plain),
                                                                        draws=rigid[True]), closed_shadows))
-        for is_closed, fn, name in ((False, shadows, "skinned-shadows"), (True, closed_shadows, "skinned-shadows-closed")):
-            if flat_skinned[is_closed]:  # the skinning technique is there: these casters are skinned
-                from xframe.passes.skinning import SkinnedDraw
+        if flat_skinned[False] or flat_skinned[True]:  # the skinning technique is there
+            from xframe.passes.skinning import SkinnedDraw
 
-                draws = [SkinnedDraw(s.skinned.meshes[j], mat, slot) for j, mat, slot in flat_skinned[is_closed]]
-                out.append(Layer(name, ORDER_SHADOWS + 1, s.skinned.pass_for(s, draws, fn(plain)), fn))
+            for name, fn, found in (("skinned-shadows", shadows, flat_skinned[False]),
+                                    ("skinned-shadows-closed", closed_shadows, flat_skinned[True])):
+                if found:
+                    draws = [SkinnedDraw(s.skinned.meshes[j], mat, slot) for j, mat, slot in found]
+                    out.append(Layer(name, ORDER_SHADOWS + 1, s.skinned.pass_for(s, draws, fn(plain)), fn))
         return out
 
 
