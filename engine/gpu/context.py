@@ -38,7 +38,10 @@ OPTIONAL_FEATURES = (
     "indirect-first-instance",
     "polygon-mode-line",  # D3DRS_FILLMODE WIREFRAME
     "polygon-mode-point",  # and POINT
+    "immediates",  # per-draw object slot as immediate data (xframe.gpu.scene.DrawSlots)
 )
+
+IMMEDIATE_BYTES = 4  # the object slot of a draw (xframe.gpu.scene.DrawSlots)
 
 INSTALL_HINT = (
     "no Vulkan adapter found: install a Vulkan driver, e.g. "
@@ -65,6 +68,7 @@ class Capabilities:
     depth32float_stencil8: bool
     float32_filterable: bool
     indirect_first_instance: bool
+    immediates: bool = False
 
     @classmethod
     def from_features(cls, features) -> Capabilities:
@@ -76,6 +80,7 @@ class Capabilities:
             depth32float_stencil8="depth32float-stencil8" in f,
             float32_filterable="float32-filterable" in f,
             indirect_first_instance="indirect-first-instance" in f,
+            immediates="immediates" in f,
         )
 
 
@@ -201,6 +206,8 @@ class GPUContext:
             # adapter has (bone palettes are 64 KiB uniform bindings, which every adapter allows)
             limits["max-storage-buffer-binding-size"] = self.adapter.limits["max-storage-buffer-binding-size"]
             limits["max-buffer-size"] = self.adapter.limits["max-buffer-size"]
+            if "immediates" in self.features:
+                limits["max-immediate-size"] = IMMEDIATE_BYTES
         except (KeyError, TypeError):
             limits = {}
         return self.adapter.request_device_sync(

@@ -38,7 +38,7 @@ class PipelineCache:
 
 def state_pipeline(ctx, key: Hashable, module: Callable[[], object], state, color_format: str,
                    depth_format: str, sample_count: int, bind_group_layouts: list,
-                   vertex_buffers: list | tuple = (), label: str = "") -> object:
+                   vertex_buffers: list | tuple = (), label: str = "", immediate_size: int = 0) -> object:
     """The render pipeline of `module`'s vs_main/fs_main under a D3D9 RenderState (the one way
     every pass turns a state into a pipeline), cached by `key` and the state's pipeline key.
 
@@ -54,9 +54,10 @@ def state_pipeline(ctx, key: Hashable, module: Callable[[], object], state, colo
         shader = module()
         return device.create_render_pipeline(
             label=label or str(key),
-            layout=device.create_pipeline_layout(label=label or str(key), bind_group_layouts=bind_group_layouts),
+            layout=device.create_pipeline_layout(label=label or str(key), bind_group_layouts=bind_group_layouts,
+                                                 immediate_size=immediate_size),
             vertex={"module": shader, "entry_point": "vs_main", "buffers": list(vertex_buffers)},
             primitive=parts["primitive"], depth_stencil=parts["depth_stencil"], multisample=parts["multisample"],
             fragment={"module": shader, "entry_point": "fs_main", "targets": [parts["color_target"]]})
 
-    return ctx.pipelines.render_pipeline((key, renderstate.pipeline_key(*args, features=features)), make)
+    return ctx.pipelines.render_pipeline((key, immediate_size, renderstate.pipeline_key(*args, features=features)), make)

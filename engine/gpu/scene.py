@@ -91,6 +91,32 @@ class Geometry:
                                                            usage=wgpu.BufferUsage.INDEX)
 
 
+class DrawSlots:
+    """How a draw tells forward.wgsl its object slot. Always as the draw's first_instance, which
+    the shader reads as instance_index: llvmpipe then looks the object's and material's rows up
+    per vertex, as it cannot know the index is the same for the whole draw. A draw of at least
+    IMMEDIATE_MIN_INDICES indices, where the device has `immediates`, also passes it as immediate
+    data, read once per batch of vertices (tiny.x's frame 8 % faster): worth it only for large
+    draws, since each change of immediate data costs llvmpipe a state update (static.x, 202
+    small draws, 18 % slower with every draw passing it)."""
+
+    IMMEDIATE_MIN_INDICES = 1024
+
+    def __init__(self, features, count: int):
+        self.immediates = "immediates" in features
+        self._ids = np.arange(max(1, count), dtype=np.uint32)  # set_immediates reads slot k here
+
+    def immediate_for(self, index_count: int) -> bool:
+        """Whether a draw of `index_count` indices passes its slot as immediate data."""
+        return self.immediates and index_count >= self.IMMEDIATE_MIN_INDICES
+
+    def draw_indexed(self, rpass, count: int, first: int, base: int, slot: int, immediate: bool) -> None:
+        """One draw of object `slot`; `immediate`: the pipeline set is an IMMEDIATE_SLOT one."""
+        if immediate:
+            rpass.set_immediates(0, self._ids, 4 * slot, 4)
+        rpass.draw_indexed(count, 1, first, base, slot)
+
+
 class SceneGpu:
     """GPU copies of a DrawList's geometry, materials, textures and per-object data."""
 
@@ -104,6 +130,7 @@ class SceneGpu:
             self.shadow_slots.append(n)
             n += len(sh.casters)
         self.object_count = n
+        self.slots = DrawSlots(ctx.features, n)
         self.object_materials = np.zeros(max(1, n), np.uint32)
         self.object_materials[:len(scene.instances)] = [i.material for i in scene.instances]
         for sh, start in zip(scene.shadows, self.shadow_slots):

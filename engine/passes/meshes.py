@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import wgpu
 from xframe import layouts, renderstate
+from xframe.gpu.context import IMMEDIATE_BYTES
 from xframe.gpu.pipelines import state_pipeline
 from xframe.gpu.scene import DEPTH_FORMAT, RENDER_ENTRIES, SceneGpu, ViewUniforms
 from xframe.renderstate import RenderState
@@ -17,14 +18,17 @@ from xframe.renderstate import RenderState
 SHADER = "passes/forward.wgsl"
 
 
-def forward_defines(state: RenderState, features=()) -> dict[str, object]:
+def forward_defines(state: RenderState, features=(), immediate: bool = False) -> dict[str, object]:
     """forward.wgsl's variant defines for `state` (FOG is set only when a fog mode is on;
-    CLIP_DISTANCES where user clip planes are on and the device has `clip-distances`)."""
+    CLIP_DISTANCES where user clip planes are on and the device has `clip-distances`;
+    IMMEDIATE_SLOT for a pipeline whose draws pass their slot as immediate data)."""
     defines = renderstate.shader_defines(state)
     if defines.get("FOG_MODE", "none") != "none":
         defines["FOG"] = 1
     if "CLIP_PLANES" in defines and "clip-distances" in features:
         defines["CLIP_DISTANCES"] = 1
+    if immediate:
+        defines["IMMEDIATE_SLOT"] = 1  # xframe.gpu.scene.DrawSlots
     return defines
 
 
@@ -62,23 +66,25 @@ class MeshPass:
         scene_gpu.ctx.on_rebuild(self)
 
     def commands(self) -> list[tuple]:
-        """The draw loop as flat commands, (pipeline variant or -1 for no change, texture group
-        or -1 for no change, first index, index count, base vertex, object slot), sorted by
-        variant (1 plain stage, 0 the general one: the material the slot draws with), texture
-        group, mesh, then slot; made again when a material's texture group or variant changes
-        (a render target bound, an edit)."""
+        """The draw loop as flat commands, (pipeline variant or None for no change, texture
+        group or -1 for no change, first index, index count, base vertex, object slot), sorted
+        by variant -- (plain stage, slot as immediate data): a plain texture stage first, and
+        draws large enough for DrawSlots to pass their slot as immediate data first -- then
+        texture group, mesh and slot; made again when a material's texture group or variant
+        changes (a render target bound, an edit)."""
         sg = self.sg
         version = (sg.bindings_version, self.state.SRGBTEXTURE)
         if self._cmds_version != version:
             ranges, groups = sg.geometry.ranges, sg.groups(self.state.SRGBTEXTURE)
-            keyed = sorted((0 if sg.slot_plain(slot) else 1, sg.texture_of[mat], mesh, slot)
+            keyed = sorted((not sg.slot_plain(slot), not sg.slots.immediate_for(ranges[mesh][1]),
+                            sg.texture_of[mat], mesh, slot)
                            for mat, mesh, slot in self.draws
                            if ranges[mesh] is not None and ranges[mesh][1] and groups[sg.texture_of[mat]] is not None)
             cmds, bound, variant = [], None, None
-            for general, group, mesh, slot in keyed:
+            for general, indexed, group, mesh, slot in keyed:
                 first, count, base = ranges[mesh]
-                kind = 1 - general  # 1 plain, 0 general
-                cmds.append((kind if kind != variant else -1, group if group != bound else -1,
+                kind = (not general, not indexed)
+                cmds.append((kind if kind != variant else None, group if group != bound else -1,
                              first, count, base, slot))
                 bound, variant = group, kind
             self._cmds, self._cmds_version = cmds, version
@@ -106,20 +112,22 @@ class MeshPass:
         self._dynamic = renderstate.dynamic_state(state)
         self._pipelines = {}  # pipelines under this state, by variant: no key built per frame
 
-    def pipeline(self, plain: bool = False):
+    def pipeline(self, plain: bool = False, immediate: bool = False):
         """The pass's pipeline; `plain`: its STAGE_PLAIN twin, for materials whose texture stage
-        needs none of the general path (xframe.gpu.scene.plain_stage)."""
-        pipe = self._pipelines.get(plain)
+        needs none of the general path (xframe.gpu.scene.plain_stage); `immediate`: the twin
+        that reads the draw's object slot from immediate data (xframe.gpu.scene.DrawSlots)."""
+        key = (plain, immediate)
+        pipe = self._pipelines.get(key)
         if pipe is not None:
             return pipe
         ctx, sg = self.sg.ctx, self.sg
         variant = self.variant + (("STAGE_PLAIN",) if plain else ())
-        defines = forward_defines(self.state, self.features) | dict.fromkeys(variant, 1)
-        pipe = self._pipelines[plain] = state_pipeline(
+        defines = forward_defines(self.state, self.features, immediate) | dict.fromkeys(variant, 1)
+        pipe = self._pipelines[key] = state_pipeline(
             ctx, ("forward", *sorted(defines.items())), lambda: ctx.shaders.get(SHADER, defines), self.state,
             self.color_format, self.depth_format, self.sample_count,
             [sg.frame_layout, sg.texture_layout, ctx.pipelines.bind_group_layout("render-params", RENDER_ENTRIES)],
-            [layouts.VERTEX_LAYOUT], label="forward")
+            [layouts.VERTEX_LAYOUT], label="forward", immediate_size=IMMEDIATE_BYTES if immediate else 0)
         return pipe
 
     def draw(self, rpass, view: ViewUniforms) -> None:
@@ -164,9 +172,11 @@ class MeshPass:
         rpass.set_vertex_buffer(0, sg.geometry.vertex_buffer)
         rpass.set_index_buffer(sg.geometry.index_buffer, wgpu.IndexFormat.uint32)
         groups = sg.groups(self.state.SRGBTEXTURE)
+        immediate = False
         for kind, group, first, count, base, slot in cmds:
-            if kind >= 0:
-                rpass.set_pipeline(self.pipeline(plain=kind == 1))
+            if kind is not None:
+                rpass.set_pipeline(self.pipeline(*kind))
+                immediate = kind[1]
             if group >= 0:
                 rpass.set_bind_group(layouts.GROUP_TEXTURE, groups[group])
-            rpass.draw_indexed(count, 1, first, base, slot)
+            sg.slots.draw_indexed(rpass, count, first, base, slot, immediate)

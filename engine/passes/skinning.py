@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import wgpu
 from xframe import layouts
+from xframe.gpu.context import IMMEDIATE_BYTES
 from xframe.gpu.pipelines import state_pipeline
 from xframe.gpu.scene import DEPTH_FORMAT, RENDER_ENTRIES, SceneGpu, ViewUniforms
 from xframe.gpu.skinning import (
@@ -61,21 +62,23 @@ class SkinnedMeshPass(MeshPass):
         self.crowds = list({id(d.mesh.crowd): d.mesh.crowd for d in self.characters}.values())
         super().__init__(scene_gpu, color_format, depth_format, sample_count, state=state, draws=())
 
-    def pipeline(self, plain: bool = False):
+    def pipeline(self, plain: bool = False, immediate: bool = False):
         if self.method is not SkinMethod.VERTEX_SHADER:
-            return super().pipeline(plain)
-        pipe = self._pipelines.get(("skinned", plain))
+            return super().pipeline(plain, immediate)
+        pipe = self._pipelines.get(("skinned", plain, immediate))
         if pipe is not None:
             return pipe
         ctx, sg = self.sg.ctx, self.sg
         groups = {layouts.GROUP_FRAME: sg.frame_layout, layouts.GROUP_TEXTURE: sg.texture_layout,
                   layouts.GROUP_RENDER: ctx.pipelines.bind_group_layout("render-params", RENDER_ENTRIES),
                   layouts.GROUP_SKIN: ctx.pipelines.bind_group_layout("skin-palette", PALETTE_ENTRIES)}
-        defines = forward_defines(self.state, self.features) | {"SKINNED": 1} | ({"STAGE_PLAIN": 1} if plain else {})
-        pipe = self._pipelines[("skinned", plain)] = state_pipeline(
+        defines = (forward_defines(self.state, self.features, immediate) | {"SKINNED": 1}
+                   | ({"STAGE_PLAIN": 1} if plain else {}))
+        pipe = self._pipelines[("skinned", plain, immediate)] = state_pipeline(
             ctx, ("forward-skinned", *sorted(defines.items())), lambda: ctx.shaders.get(SHADER, defines), self.state,
             self.color_format, self.depth_format, self.sample_count, padded_layouts(ctx, groups),
-            [layouts.VERTEX_LAYOUT, layouts.SKIN_VERTEX_LAYOUT], label="forward-skinned")
+            [layouts.VERTEX_LAYOUT, layouts.SKIN_VERTEX_LAYOUT], label="forward-skinned",
+            immediate_size=IMMEDIATE_BYTES if immediate else 0)
         return pipe
 
     def dispatch(self, cpass) -> None:
@@ -84,19 +87,22 @@ class SkinnedMeshPass(MeshPass):
             dispatch_all(cpass, self.crowds)
 
     def encode(self, rpass, view: ViewUniforms) -> None:
-        """The draw loop (into a render pass or a bundle encoder), one draw per character, those
-        of a plain texture stage (MeshPass.pipeline) first."""
+        """The draw loop (into a render pass or a bundle encoder), one draw per character, sorted
+        like MeshPass.commands: a plain texture stage first, then the draws passing their slot as
+        immediate data."""
         skin_in_vs = self.method is SkinMethod.VERTEX_SHADER
         sg, bound, kind = self.sg, None, None
         if not self.characters:
             rpass.set_pipeline(self.pipeline())
         rpass.set_bind_group(layouts.GROUP_FRAME, view.group)
         rpass.set_bind_group(layouts.GROUP_RENDER, self._params_group)
-        for d in sorted(self.characters, key=lambda d: (not sg.slot_plain(d.object), sg.texture_of[d.material])):
-            plain = sg.slot_plain(d.object)
-            if plain is not kind:
-                rpass.set_pipeline(self.pipeline(plain))
-                kind = plain
+        for d in sorted(self.characters, key=lambda d: (not sg.slot_plain(d.object),
+                                                        not sg.slots.immediate_for(d.mesh.geometry.index_count),
+                                                        sg.texture_of[d.material])):
+            variant = (sg.slot_plain(d.object), sg.slots.immediate_for(d.mesh.geometry.index_count))
+            if variant != kind:
+                rpass.set_pipeline(self.pipeline(*variant))
+                kind = variant
             group = sg.groups(self.state.SRGBTEXTURE)[sg.texture_of[d.material]]
             if group is None:  # a render target not made yet
                 continue
@@ -112,7 +118,7 @@ class SkinnedMeshPass(MeshPass):
                 rpass.set_vertex_buffer(0, d.mesh.output_buffer, d.mesh.output_offset, d.mesh.output_size)
             rpass.set_index_buffer(g.index_buffer, wgpu.IndexFormat.uint32)
             if g.index_count:
-                rpass.draw_indexed(g.index_count, 1, 0, 0, d.object)
+                sg.slots.draw_indexed(rpass, g.index_count, 0, 0, d.object, kind[1])
 
 
 class Skinning(Technique):

@@ -70,7 +70,7 @@ class SortedMeshPass(MeshPass):
                 rpass.set_bind_group(layouts.GROUP_TEXTURE, group)
                 bound = group
             first, count, base = ranges[mesh]
-            rpass.draw_indexed(count, 1, first, base, slot)
+            sg.slots.draw_indexed(rpass, count, first, base, slot, False)  # panes: small draws
 
 
 class Transparency(Technique):

@@ -17,6 +17,13 @@ enable clip_distances;
 #endif
 #include "common/depth.wgsl"
 
+#ifdef IMMEDIATE_SLOT
+// the draw's object slot (xframe.gpu.scene.DrawSlots): uniform across the draw, so the object
+// and material rows below are read once, not gathered vertex by vertex as a lookup by
+// instance_index is on llvmpipe (tiny.x's frame 14 % faster)
+var<immediate> draw_slot: u32;
+#endif
+
 struct VsOut {
   @builtin(position) clip: vec4f,
   @location(0) world_pos: vec3f,
@@ -56,7 +63,12 @@ fn vs_main(@location(0) pos: vec3f, @location(1) normal: vec3f, @location(2) uv:
 #ifdef SKINNED
            @location(3) bones: vec4u, @location(4) weights: vec4f,
 #endif
-           @builtin(instance_index) obj: u32) -> VsOut {
+           @builtin(instance_index) instance: u32) -> VsOut {
+#ifdef IMMEDIATE_SLOT
+  let obj = draw_slot;
+#else
+  let obj = instance;  // first_instance is the slot
+#endif
   let o = objects[obj];
 #ifdef SKINNED
   // skin in mesh space (bone = offset x combined), then place the character by its world

@@ -69,11 +69,11 @@ def test_material_file_round_trip_and_bad_file(gpu, setup, tmp_path):
 
 
 def effective_kinds(drawer) -> dict[int, int]:
-    """object slot -> pipeline variant its draw runs with (1 plain texture stage, 0 general)."""
+    """object slot -> texture-stage variant its draw runs with (1 plain texture stage, 0 general)."""
     out, kind = {}, None
     for k, *_, slot in drawer.commands():
-        kind = k if k >= 0 else kind
-        out[slot] = kind
+        kind = k if k is not None else kind  # (plain, immediate)
+        out[slot] = int(kind[0])
     return out
 
 
