@@ -37,7 +37,9 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def _eye(batch: tuple[int, ...]) -> np.ndarray:
-    return np.broadcast_to(np.eye(4), batch + (4, 4)).copy()
+    m = np.zeros(batch + (4, 4))
+    m[..., (0, 1, 2, 3), (0, 1, 2, 3)] = 1.0  # broadcast_to + copy costs ~5x this per call
+    return m
 
 
 # -- basic matrices ------------------------------------------------------------------------------
@@ -92,7 +94,7 @@ def rotation_axis(axis, angle: float) -> np.ndarray:
 def _rotation_quaternion64(q: np.ndarray) -> np.ndarray:
     # D3DXMatrixRotationQuaternion does not normalise q: a non-unit q also scales, and Wine's
     # reference vector (q = (1, -4, 7, -11) -> -129, -162, ...) depends on that.
-    x, y, z, w = np.moveaxis(q, -1, 0)
+    x, y, z, w = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
     m = _eye(q.shape[:-1])
     m[..., 0, 0] = 1.0 - 2.0 * (y * y + z * z)
     m[..., 0, 1] = 2.0 * (x * y + z * w)
@@ -131,7 +133,9 @@ def matrix_from_srt(scale, quat, trans) -> np.ndarray:
     """S·R·T like D3DXMatrixTransformation without centres; broadcasts to (..., 4, 4)."""
     s, q, t = _f64(scale), _f64(quat), _f64(trans)
     batch = np.broadcast_shapes(s.shape[:-1], q.shape[:-1], t.shape[:-1])
-    m = np.broadcast_to(_rotation_quaternion64(q), batch + (4, 4)).copy()
+    m = _rotation_quaternion64(q)  # fresh: broadcast (a copy) only when s or t have more axes
+    if m.shape[:-2] != batch:
+        m = np.broadcast_to(m, batch + (4, 4)).copy()
     # S·R scales row i of R by s_i; T only adds the bottom row.
     m[..., :3, :3] *= s[..., :, None]
     m[..., 3, :3] = t
@@ -267,7 +271,7 @@ def quaternion_slerp(a, b, t) -> np.ndarray:
     """
     a, b = _f64(a), _f64(b)
     t = _f64(t)[..., None]
-    dot = np.sum(a * b, axis=-1, keepdims=True)
+    dot = np.add.reduce(a * b, axis=-1, keepdims=True)  # np.sum's sum, without its wrapper
     b = np.where(dot < 0.0, -b, b)
     dot = np.abs(dot)
     near = 1.0 - dot <= _SLERP_PARALLEL
@@ -276,7 +280,7 @@ def quaternion_slerp(a, b, t) -> np.ndarray:
     wa = np.where(near, 1.0 - t, np.sin((1.0 - t) * theta) / sin_theta)
     wb = np.where(near, t, np.sin(t * theta) / sin_theta)
     q = wa * a + wb * b
-    n = np.linalg.norm(q, axis=-1, keepdims=True)
+    n = np.sqrt(np.add.reduce(q * q, axis=-1, keepdims=True))  # np.linalg.norm's own formula
     q = np.where(near & (n > 0.0), q / np.where(n > 0.0, n, 1.0), q)
     return _out(q)
 

@@ -26,7 +26,8 @@ def sample_pose(bound: BoundSet, seconds) -> LocalPose:
     for ch, base, sampler in ((bound.scale, bound.base.scale, _lerp),
                               (bound.rotation, bound.base.rotation, _slerp),
                               (bound.translation, bound.base.translation, _translation)):
-        arr = np.broadcast_to(base, (c,) + base.shape).copy()
+        arr = np.empty((c,) + base.shape)
+        arr[:] = base  # the rest values under every query (broadcast_to + copy is slower)
         if len(ch):
             arr[:, ch.frames] = sampler(ch, *_segments(ch, ticks, bound.period_ticks))
         out.append(arr)
@@ -41,17 +42,19 @@ def sample_locals(bound: BoundSet, seconds) -> np.ndarray:
 
 def _segments(ch: Channel, ticks: np.ndarray, period: float):
     """Key pair (i0, i1) around each query and the fraction u in [0, 1], all (C, M)."""
-    t = np.broadcast_to(ticks[:, None], (len(ticks), len(ch)))
+    # plain ufuncs (np.minimum / np.maximum) instead of np.clip and broadcast_to: the same
+    # values, without their Python-level wrappers (a third of this function's time)
+    t = np.repeat(ticks[:, None], len(ch), axis=1)
     if period > 0.0:
         t = np.where(ch.closed, np.mod(t, period), t)
-    t = np.clip(t, ch.t_first, ch.t_last)
+    t = np.minimum(np.maximum(t, ch.t_first), ch.t_last)
     i0 = np.searchsorted(ch.search, t + ch.row_shift, side="right") - 1
-    i0 = np.clip(i0, ch.first, ch.last)
+    i0 = np.minimum(np.maximum(i0, ch.first), ch.last)
     i1 = np.minimum(i0 + 1, ch.last)
     t0 = ch.times[i0]
     h = ch.times[i1] - t0
     u = np.where(h > 0.0, (t - t0) / np.where(h > 0.0, h, 1.0), 0.0)
-    return i0, i1, np.clip(u, 0.0, 1.0), h
+    return i0, i1, np.minimum(np.maximum(u, 0.0), 1.0), h
 
 
 def _lerp(ch: Channel, i0, i1, u, h) -> np.ndarray:
