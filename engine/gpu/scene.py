@@ -96,9 +96,9 @@ class DrawSlots:
     the shader reads as instance_index: llvmpipe then looks the object's and material's rows up
     per vertex, as it cannot know the index is the same for the whole draw. A draw of at least
     IMMEDIATE_MIN_INDICES indices, where the device has `immediates`, also passes it as immediate
-    data, read once per batch of vertices (tiny.x's frame 8 % faster): worth it only for large
-    draws, since each change of immediate data costs llvmpipe a state update (static.x, 202
-    small draws, 18 % slower with every draw passing it)."""
+    data, read once per batch of vertices (the demo's frame 6-7 % faster): worth it only for
+    large draws, since each change of immediate data costs llvmpipe a state update (static.x,
+    202 small draws, 25-29 % slower with every draw passing it)."""
 
     IMMEDIATE_MIN_INDICES = 1024
 
