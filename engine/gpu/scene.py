@@ -46,6 +46,9 @@ RENDER_ENTRIES = [  # the vertex stage reads them too: vertex fog
 ]
 
 
+_IDENTITY4 = np.eye(4)
+
+
 def material_record(mat: Material, out: np.ndarray | None = None) -> np.ndarray:
     """The MATERIAL row of `mat` (written into `out` when given)."""
     data = np.zeros((), layouts.MATERIAL) if out is None else out
@@ -53,7 +56,13 @@ def material_record(mat: Material, out: np.ndarray | None = None) -> np.ndarray:
     data["specular"] = (*mat.specular, mat.power)
     data["emissive"] = (*mat.emissive, 1.0 if mat.lit else 0.0)
     count, projected = texgen.parse_flags(mat.texture_transform_flags)
-    data["tex_matrix"] = texgen.matrix4(mat.uv_transform)  # row vectors, uploaded unchanged
+    matrix = texgen.matrix4(mat.uv_transform)
+    data["tex_matrix"] = matrix  # row vectors, uploaded unchanged
+    if not projected and np.array_equal(matrix, _IDENTITY4):
+        # an identity transform leaves the stage's output its input, to the bit (each element
+        # 1 x itself plus zeros): written as DISABLE, the vertex stage skips the product. Every
+        # material's default (COUNT2, identity) would otherwise pay it on every vertex.
+        count = 0
     data["tex_gen"] = (texgen.TEXCOORD_SOURCES[mat.texcoord_index], count, float(projected),
                        (mat.texture_space == "world") + 2 * (mat.cube is not None))
     data["flipbook"] = (mat.flipbook_frames, mat.flipbook_frame, 0.0, 0.0)

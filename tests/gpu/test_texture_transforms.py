@@ -61,6 +61,9 @@ CASES = [
     ("CAMERASPACENORMAL", "DISABLE", "world", M4),
     ("CAMERASPACEREFLECTIONVECTOR", "COUNT3", "camera", M4),
     ("CAMERASPACEREFLECTIONVECTOR", "COUNT3", "world", M4),
+    # identity matrices: written as DISABLE for the shader (xframe.gpu.scene.material_record)
+    ("PASSTHRU", "COUNT2", "camera", tuple(map(tuple, np.eye(3)))),
+    ("CAMERASPACEPOSITION", "COUNT4", "world", tuple(map(tuple, np.eye(4)))),
     ("CAMERASPACEPOSITION", "COUNT3|PROJECTED", "world",
      texgen.projector(d3dx.look_at_lh((0.0, 4.0, -1.0), (0.0, 0.0, 1.0), (0.0, 1.0, 0.0)),
                       d3dx.perspective_fov_lh(1.2, 1.0, 0.5, 20.0))),
@@ -90,6 +93,18 @@ def test_stage_output_is_the_interpolated_vertex_formula(gpu, world_points, sour
     expect = barycentric(pts) @ corner_out
     scale = np.abs(corner_out).max()
     np.testing.assert_allclose(got, expect, rtol=0, atol=2e-4 * scale)
+
+
+def test_an_identity_transform_reaches_the_shader_as_disable():
+    from xframe.gpu.scene import material_record
+
+    def count(**kw):
+        return float(material_record(Material("m", **kw))["tex_gen"][1])
+
+    assert count() == 0.0  # the default: COUNT2 with the identity, which changes nothing
+    assert count(texture_transform_flags="COUNT3", uv_transform=tuple(map(tuple, np.eye(4)))) == 0.0
+    assert count(uv_transform=SCROLL) == 2.0
+    assert count(texture_transform_flags="COUNT3|PROJECTED", uv_transform=tuple(map(tuple, np.eye(4)))) == 3.0
 
 
 def test_world_space_matrices_are_view_independent():
