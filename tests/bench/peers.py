@@ -34,8 +34,11 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 STATIC_CAMERA = "0,9,-22,0,3,0,60"  # the peers' camera (peers/README.md)
 # tries of a case per round: Panda3D 1.10.16 loses tiny.x's animation in some processes (an
-# IndexError in its Actor; with PYTHONHASHSEED=1 every time), which cost whole rounds before
+# IndexError in its Actor; with PYTHONHASHSEED=1 every time), which cost whole rounds before.
+# The first try inherits the hash seed; a retry fixes it to one that loaded in every try seen
+# (0, 2, 4-7 did; a run with random seeds still lost two of three rounds after three tries)
 ATTEMPTS = 3
+RETRY_HASH_SEEDS = ("0", "2")
 
 
 def _json_lines(out: str) -> list[dict]:
@@ -115,8 +118,10 @@ def main(argv=None) -> int:
                     continue  # read from the same process as their partner row below
                 got = None
                 for attempt in range(1, ATTEMPTS + 1):
+                    env = None if attempt == 1 else os.environ | {
+                        "PYTHONHASHSEED": RETRY_HASH_SEEDS[(attempt - 2) % len(RETRY_HASH_SEEDS)]}
                     try:
-                        got = _run(cmd)
+                        got = _run(cmd, env=env)
                         break
                     except RuntimeError as exc:  # a peer that fails now and then (Panda3D's Actor has)
                         print(f"note: {name} failed (attempt {attempt} of {ATTEMPTS} this round): "
