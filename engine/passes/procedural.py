@@ -26,6 +26,7 @@ class ProceduralPass:
         renderstate.validate(state, self.color_format, self.depth_format, self.sample_count, features=self.features)
         self.state = state
         self._dynamic = renderstate.dynamic_state(state)
+        self._pipeline = None  # (device generation, pipeline): looked up once per state, not per frame
 
     def own_layout(self):
         """The bind group layout of group 1 (the pass's own resources)."""
@@ -33,7 +34,11 @@ class ProceduralPass:
 
     def pipeline(self):
         ctx = self.sg.ctx
+        if self._pipeline is not None and self._pipeline[0] == ctx.generation:
+            return self._pipeline[1]
         defines = renderstate.shader_defines(self.state)
-        return state_pipeline(ctx, (self.name,), lambda: ctx.shaders.get(self.shader, defines), self.state,
+        pipe = state_pipeline(ctx, (self.name,), lambda: ctx.shaders.get(self.shader, defines), self.state,
                               self.color_format, self.depth_format, self.sample_count,
                               [self.sg.frame_layout, self.own_layout()], label=self.name)
+        self._pipeline = (ctx.generation, pipe)
+        return pipe
