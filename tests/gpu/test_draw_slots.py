@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from xframe.gpu.scene import DrawSlots
 from xframe.render import SceneRenderer
-from xframe.scenes import demo
+from xframe.scenes import demo, terrain
 from xframe.targets.offscreen import OffscreenTarget
 
 W, H = 320, 180
@@ -19,15 +19,15 @@ def test_only_large_draws_pass_the_slot_as_immediate_data():
     assert not DrawSlots((), 4).immediate_for(10 * big)  # a device without `immediates`
 
 
-def _frame(gpu, features):
-    """The demo at t = 0.4 s, by a renderer made as if the device had `features`."""
+def _frame(gpu, features, module=demo, samples=1):
+    """A built-in scene at t = 0.4 s, by a renderer made as if the device had `features`."""
     full = gpu.features
     gpu.features = features
     try:
-        scene = demo.build()
+        scene = module.build()
         tgt = OffscreenTarget(gpu, W, H)
-        r = SceneRenderer(gpu, scene, tgt.format)
-        demo.animate(scene, 0.4)
+        r = SceneRenderer(gpu, scene, tgt.format, samples=samples)
+        module.animate(scene, 0.4)
         r.render(tgt.output, W, H)
     finally:
         gpu.features = full
@@ -63,3 +63,12 @@ def test_immediate_slots_draw_what_instance_slots_draw(gpu):
     skinned = next(layer.drawer for layer in imm_r.layers if layer.name == "skinned")
     assert any(key[-1] for key in skinned._pipelines)  # the character: 14,688 indices
     assert np.array_equal(plain, imm)  # every layer: mirror, shadows, the skinned character
+
+
+def test_a_terrain_under_msaa_draws_the_same_either_way(gpu):
+    if "immediates" not in gpu.features:
+        pytest.skip("the adapter has no immediates")
+    _, plain = _frame(gpu, tuple(f for f in gpu.features if f != "immediates"), terrain, samples=4)
+    imm_r, imm = _frame(gpu, gpu.features, terrain, samples=4)
+    assert any(_slot_kinds(imm_r)[0].values())  # the heightmap: one large draw
+    assert np.array_equal(plain, imm)
