@@ -68,7 +68,6 @@ class Capabilities:
     depth32float_stencil8: bool
     float32_filterable: bool
     indirect_first_instance: bool
-    immediates: bool = False
 
     @classmethod
     def from_features(cls, features) -> Capabilities:
@@ -80,7 +79,6 @@ class Capabilities:
             depth32float_stencil8="depth32float-stencil8" in f,
             float32_filterable="float32-filterable" in f,
             indirect_first_instance="indirect-first-instance" in f,
-            immediates="immediates" in f,
         )
 
 
