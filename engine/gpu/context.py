@@ -176,6 +176,9 @@ class GPUContext:
         self.adapter = adapter if adapter is not None else choose_adapter()
         self.features = tuple(f for f in OPTIONAL_FEATURES if f in self.adapter.features)
         self.caps = Capabilities.from_features(self.features)
+        # a CPU adapter (lavapipe) runs shaders, sRGB decoding included, on the cores: colour
+        # textures are then stored decoded (xframe.gpu.upload.create_texture)
+        self.cpu_adapter = self.adapter.info.get("adapter_type") == "CPU"
         self.generation = 0
         self._owners: list[weakref.ref] = []  # rebuilt in registration order; dead ones drop out
         self.lost_reason: str | None = None  # set when the driver reports the device lost

@@ -209,7 +209,8 @@ class SceneGpu:
                 from xframe.sky import Sky
 
                 sky = Sky("blank-cube", np.zeros((6, 1, 1, 4), np.uint8))
-            view = self._cubes[key] = create_cube_texture(self.ctx.device, sky).create_view(dimension="cube")
+            view = self._cubes[key] = create_cube_texture(self.ctx.device, sky, self.ctx.cpu_adapter).create_view(
+                dimension="cube")
         return view
 
     def _texture_key(self, mat: Material):
@@ -230,7 +231,8 @@ class SceneGpu:
             self._cube_at.append(cube)
             if not mat.render_target:
                 tex = mat.texture or WHITE
-                group = self._group(create_texture(self.ctx.device, tex).create_view(), self.sampler, cube)
+                group = self._group(create_texture(self.ctx.device, tex, store_decoded=self.ctx.cpu_adapter).create_view(),
+                                    self.sampler, cube)
             self.texture_groups.append(group)
             self._texture_at.append(None if mat.render_target else (mat.texture or WHITE))
             self.raw_groups.append(self._raw_group(k, group) if self._raw_made else None)
