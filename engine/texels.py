@@ -29,6 +29,18 @@ _LIN16_TO_SRGB = np.clip(np.floor(linear_to_srgb(np.arange(65536) / 65535.0) * 2
 _16_TO_BYTE = ((np.arange(65536, dtype=np.uint32) + 128) // 257).astype(np.uint8)
 
 
+_SRGB_TO_HALF = srgb_to_linear(np.arange(256) / 255.0).astype(np.float16)
+_BYTE_TO_HALF = (np.arange(256) / 255.0).astype(np.float16)  # alpha: not encoded
+
+
+def srgb8_to_half(pixels: np.ndarray) -> np.ndarray:
+    """(..., 4) sRGB colour bytes -> the same texels in linear light as float16 (what a GPU's
+    rgba8unorm-srgb decode reads, to within a half float); alpha is taken as it is."""
+    out = _SRGB_TO_HALF[pixels]
+    out[..., 3] = _BYTE_TO_HALF[pixels[..., 3]]
+    return out
+
+
 def linear16_to_srgb8(linear: np.ndarray) -> np.ndarray:
     """Linear values (clipped to [0, 1]) to sRGB bytes through the 65536-entry table: exact to the
     table's step (1/65535), several times faster than the power function on large arrays."""

@@ -209,7 +209,7 @@ class SceneGpu:
                 from xframe.sky import Sky
 
                 sky = Sky("blank-cube", np.zeros((6, 1, 1, 4), np.uint8))
-            view = self._cubes[key] = create_cube_texture(self.ctx.device, sky, self.ctx.cpu_adapter).create_view(
+            view = self._cubes[key] = create_cube_texture(self.ctx.device, sky, store_decoded=self.ctx.cpu_adapter).create_view(
                 dimension="cube")
         return view
 

@@ -5,7 +5,7 @@ import numpy as np
 import wgpu
 from xframe.drawlist import MeshData, Texture
 from xframe.errors import warn
-from xframe.texels import downscale, fit_size, mip_count, mip_levels
+from xframe.texels import downscale, fit_size, mip_count, mip_levels, srgb8_to_half
 
 
 class GpuMesh:
@@ -26,16 +26,6 @@ class GpuMesh:
 # same values to within a 16-bit float (frames within 1 of 255), the demo 4 % faster
 # (docs/performance.md). A GPU decodes sRGB for free and keeps the 8-bit texture.
 STORE_DECODED_MAX_TEXELS = 2048 * 2048
-_c = np.arange(256) / 255.0
-_SRGB_TO_LINEAR = np.where(_c <= 0.04045, _c / 12.92, ((_c + 0.055) / 1.055) ** 2.4).astype(np.float16)
-_ALPHA = _c.astype(np.float16)
-
-
-def _decoded(px: np.ndarray) -> np.ndarray:
-    """(.., 4) sRGB bytes -> the same texels in linear light, float16 (alpha is linear already)."""
-    out = _SRGB_TO_LINEAR[px]
-    out[..., 3] = _ALPHA[px[..., 3]]
-    return out
 
 
 def create_texture(device, tex: Texture, decoded: bool | None = None, store_decoded: bool = False):
@@ -69,7 +59,7 @@ def create_texture(device, tex: Texture, decoded: bool | None = None, store_deco
     # each level is written and dropped before the next is made
     for level, px in enumerate(mip_levels(pixels, srgb=tex.srgb and tex.mips == "linear")):
         lh, lw = px.shape[:2]
-        px = _decoded(px) if linear else np.ascontiguousarray(px)
+        px = srgb8_to_half(px) if linear else np.ascontiguousarray(px)
         device.queue.write_texture({"texture": gpu, "mip_level": level}, px,
                                    {"bytes_per_row": lw * 4 * px.itemsize, "rows_per_image": lh}, (lw, lh, 1))
     return gpu
@@ -83,7 +73,7 @@ def create_cube_texture(device, sky, store_decoded: bool = False):
     create_texture's (the sky is a third of a frame's pixels)."""
     n = sky.faces.shape[1]
     linear = store_decoded and 6 * n * n <= STORE_DECODED_MAX_TEXELS
-    faces = _decoded(sky.faces) if linear else np.ascontiguousarray(sky.faces)
+    faces = srgb8_to_half(sky.faces) if linear else np.ascontiguousarray(sky.faces)
     fmt = wgpu.TextureFormat.rgba16float if linear else wgpu.TextureFormat.rgba8unorm_srgb
     tex = device.create_texture(label=sky.name, size=(n, n, 6), format=fmt,
                                 usage=wgpu.TextureUsage.TEXTURE_BINDING | wgpu.TextureUsage.COPY_DST)

@@ -8,6 +8,7 @@ from xframe.gpu import upload
 from xframe.render import SceneRenderer
 from xframe.scenes import demo
 from xframe.targets.offscreen import OffscreenTarget
+from xframe.texels import srgb8_to_half
 
 W, H = 320, 180
 
@@ -29,7 +30,7 @@ def test_formats(gpu, monkeypatch):
 
 def test_decoded_texels_are_the_srgb_curve():
     px = np.arange(256, dtype=np.uint8).repeat(4).reshape(256, 1, 4)
-    lin = upload._decoded(px).astype(np.float64)[:, 0]
+    lin = srgb8_to_half(px).astype(np.float64)[:, 0]
     c = np.arange(256) / 255
     curve = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
     np.testing.assert_allclose(lin[:, :3], np.repeat(curve[:, None], 3, 1), rtol=2 ** -10, atol=1e-7)
