@@ -304,6 +304,11 @@ class SceneGpu:
         """Whether object `slot` draws with a plain texture stage (its material's plain_stage)."""
         return self.plain[self.object_materials[slot]]
 
+    def draw_variant(self, slot: int, index_count: int) -> tuple[bool, bool]:
+        """(plain texture stage, slot as immediate data): the forward pipeline twin a draw of
+        `index_count` indices of object `slot` runs with (MeshPass.pipeline's arguments)."""
+        return self.slot_plain(slot), self.slots.immediate_for(index_count)
+
     def set_object_material(self, slot: int, material: int) -> None:
         """Draw object `slot` with another row of the material table (the viewer's highlight):
         one u32 written, kept on the CPU side for a device rebuild."""

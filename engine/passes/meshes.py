@@ -76,14 +76,14 @@ class MeshPass:
         version = (sg.bindings_version, self.state.SRGBTEXTURE)
         if self._cmds_version != version:
             ranges, groups = sg.geometry.ranges, sg.groups(self.state.SRGBTEXTURE)
-            keyed = sorted((not sg.slot_plain(slot), not sg.slots.immediate_for(ranges[mesh][1]),
-                            sg.texture_of[mat], mesh, slot)
+            # True sorts after False: negated, the plain and immediate variants come first
+            keyed = sorted((tuple(not v for v in sg.draw_variant(slot, ranges[mesh][1])), sg.texture_of[mat], mesh, slot)
                            for mat, mesh, slot in self.draws
                            if ranges[mesh] is not None and ranges[mesh][1] and groups[sg.texture_of[mat]] is not None)
             cmds, bound, variant = [], None, None
-            for general, indexed, group, mesh, slot in keyed:
+            for negated, group, mesh, slot in keyed:
                 first, count, base = ranges[mesh]
-                kind = (not general, not indexed)
+                kind = tuple(not v for v in negated)
                 cmds.append((kind if kind != variant else None, group if group != bound else -1,
                              first, count, base, slot))
                 bound, variant = group, kind

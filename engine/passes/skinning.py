@@ -96,10 +96,10 @@ class SkinnedMeshPass(MeshPass):
             rpass.set_pipeline(self.pipeline())
         rpass.set_bind_group(layouts.GROUP_FRAME, view.group)
         rpass.set_bind_group(layouts.GROUP_RENDER, self._params_group)
-        for d in sorted(self.characters, key=lambda d: (not sg.slot_plain(d.object),
-                                                        not sg.slots.immediate_for(d.mesh.geometry.index_count),
+        variants = {id(d): sg.draw_variant(d.object, d.mesh.geometry.index_count) for d in self.characters}
+        for d in sorted(self.characters, key=lambda d: (tuple(not v for v in variants[id(d)]),
                                                         sg.texture_of[d.material])):
-            variant = (sg.slot_plain(d.object), sg.slots.immediate_for(d.mesh.geometry.index_count))
+            variant = variants[id(d)]
             if variant != kind:
                 rpass.set_pipeline(self.pipeline(*variant))
                 kind = variant
