@@ -208,8 +208,9 @@ def bench_scene(ctx, n: int, width: int, height: int, frames: int, file: str = "
         animate(scene, f / 60)
         renderer.render(target.output, width, height)
         t1 = time.perf_counter()
-        if readback:
-            target.read()
+        if readback:  # the frame copied into host memory, as Panda3D's into a RAM image
+            with target.mapped():
+                pass
         else:
             target.sync()
         if f >= WARMUP:

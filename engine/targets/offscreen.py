@@ -7,6 +7,8 @@ D3DRS_SRGBWRITEENABLE says otherwise writes the target's other texture, and read
 """
 from __future__ import annotations
 
+from contextlib import contextmanager
+
 import numpy as np
 import wgpu
 from xframe.gpu.executor import GpuTexture
@@ -63,9 +65,13 @@ class OffscreenTarget:
         self._readback.map_sync(wgpu.MapMode.READ, 0, 4)
         self._readback.unmap()
 
-    def read(self, fmt: str | None = None) -> np.ndarray:
-        """(H, W, 4) uint8 copy of the colour texture (of the view format `fmt` a frame wrote
-        through: the renderer's attachment_format; default: the target's own); waits for the GPU."""
+    @contextmanager
+    def mapped(self, fmt: str | None = None):
+        """The colour texture (of the view format `fmt`, as read() takes it) copied into the
+        staging buffer, viewed in place: a read-only (H, W, 4) uint8 array valid only inside
+        the with-block (the buffer is unmapped on leaving it, and the next frame's copy
+        overwrites it). One copy of the frame into memory instead of read()'s two; waits for
+        the GPU."""
         device = self.ctx.device
         enc = device.create_command_encoder(label="readback")
         enc.copy_texture_to_buffer(
@@ -76,7 +82,21 @@ class OffscreenTarget:
         self._readback.map_sync(wgpu.MapMode.READ)
         try:
             raw = np.frombuffer(self._readback.read_mapped(copy=False), np.uint8)
-            img = raw.reshape(self.height, self._row)[:, : self.width * 4].reshape(self.height, self.width, 4).copy()
+            yield raw.reshape(self.height, self._row)[:, : self.width * 4].reshape(self.height, self.width, 4)
         finally:
             self._readback.unmap()
-        return img
+
+    def read(self, fmt: str | None = None, out: np.ndarray | None = None) -> np.ndarray:
+        """(H, W, 4) uint8 copy of the colour texture (of the view format `fmt` a frame wrote
+        through: the renderer's attachment_format; default: the target's own), into `out`
+        when given (a C-contiguous uint8 array of that shape: nothing allocated); waits for
+        the GPU."""
+        shape = (self.height, self.width, 4)
+        if out is not None and (out.shape != shape or out.dtype != np.uint8 or not out.flags.writeable):
+            raise ValueError(f"out must be a writeable uint8 array of shape {shape}, "
+                             f"got {out.dtype} {out.shape}")
+        with self.mapped(fmt) as pixels:
+            if out is None:
+                return pixels.copy()
+            np.copyto(out, pixels)
+            return out

@@ -121,10 +121,11 @@ class Floor:
         enc.copy_texture_to_buffer({"texture": self.color}, {"buffer": self.readback, "bytes_per_row": W * 4,
                                                              "rows_per_image": H}, (W, H, 1))
         self.device.queue.submit([enc.finish()])
-        self.readback.map_sync(wgpu.MapMode.READ)
-        img = np.frombuffer(self.readback.read_mapped(copy=False), np.uint8).reshape(H, W, 4).copy()
+        self.readback.map_sync(wgpu.MapMode.READ)  # the frame in host memory, viewed in place
+        pixels = np.frombuffer(self.readback.read_mapped(copy=False), np.uint8).reshape(H, W, 4)
+        first = int(pixels[0, 0, 0])
         self.readback.unmap()
-        return img
+        return first
 
 
 def main() -> int:
@@ -156,12 +157,12 @@ def main() -> int:
 
     def animated(f):
         animate(scene, f / 60)
-        renderer.render(target.output, W, H)
-        return target.read()
+        return still(f)
 
     def still(_f):
         renderer.render(target.output, W, H)
-        return target.read()
+        with target.mapped() as pixels:  # as `--readback` reads: one copy, viewed in place
+            return int(pixels[0, 0, 0])
 
     cases = {"xframe, animated": animated, "xframe, not animated": still, **cases}
     times: dict[str, list[float]] = {name: [] for name in cases}

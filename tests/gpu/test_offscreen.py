@@ -46,3 +46,20 @@ def test_bad_sizes_and_spaces_are_refused(gpu):
         OffscreenTarget(gpu, 0, 10)
     with pytest.raises(ValueError, match="color_space"):
         OffscreenTarget(gpu, 4, 4, color_space="rec2020")
+
+
+def test_mapped_view_and_read_into_give_the_frame_without_allocating(gpu):
+    w, h = 65, 7  # a padded row: the view skips the padding
+    tgt = OffscreenTarget(gpu, w, h, color_space="linear")
+    pixels = np.random.default_rng(5).integers(0, 256, (h, w, 4), dtype=np.uint8)
+    gpu.queue.write_texture({"texture": tgt.color}, pixels.tobytes(),
+                            {"bytes_per_row": w * 4, "rows_per_image": h}, (w, h, 1))
+    with tgt.mapped() as view:
+        assert view.shape == (h, w, 4) and not view.flags.writeable
+        assert np.array_equal(view, pixels)
+    out = np.zeros((h, w, 4), np.uint8)
+    assert tgt.read(out=out) is out and np.array_equal(out, pixels)
+    with tgt.mapped():  # the buffer was unmapped on leaving the block: it maps again
+        pass
+    with pytest.raises(ValueError, match="shape"):
+        tgt.read(out=np.zeros((h, w, 3), np.uint8))
