@@ -91,20 +91,26 @@ def rotation_axis(axis, angle: float) -> np.ndarray:
     return _out(m)
 
 
+# D3DXMatrixRotationQuaternion's nine entries, each c + 2 (q_i q_j + sign q_k q_l) with the
+# products indexing the flattened outer product q q^T: the same operations in the same order as
+# written out entry by entry (a - b is a + (-1) b exactly), in a handful of array calls
+_ROT_A = np.array([5, 4, 2, 4, 0, 6, 2, 6, 0])    # yy xy xz | xy xx yz | xz yz xx
+_ROT_B = np.array([10, 11, 7, 11, 10, 3, 7, 3, 5])  # zz zw yw | zw zz xw | yw xw yy
+_ROT_SIGN = np.array([1.0, 1.0, -1.0, -1.0, 1.0, 1.0, 1.0, -1.0, 1.0])
+
+
 def _rotation_quaternion64(q: np.ndarray) -> np.ndarray:
     # D3DXMatrixRotationQuaternion does not normalise q: a non-unit q also scales, and Wine's
     # reference vector (q = (1, -4, 7, -11) -> -129, -162, ...) depends on that.
-    x, y, z, w = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    m = _eye(q.shape[:-1])
-    m[..., 0, 0] = 1.0 - 2.0 * (y * y + z * z)
-    m[..., 0, 1] = 2.0 * (x * y + z * w)
-    m[..., 0, 2] = 2.0 * (x * z - y * w)
-    m[..., 1, 0] = 2.0 * (x * y - z * w)
-    m[..., 1, 1] = 1.0 - 2.0 * (x * x + z * z)
-    m[..., 1, 2] = 2.0 * (y * z + x * w)
-    m[..., 2, 0] = 2.0 * (x * z + y * w)
-    m[..., 2, 1] = 2.0 * (y * z - x * w)
-    m[..., 2, 2] = 1.0 - 2.0 * (x * x + y * y)
+    # m00 = 1 - 2 (yy + zz), m01 = 2 (xy + zw), m02 = 2 (xz - yw), m10 = 2 (xy - zw), ...
+    products = (q[..., :, None] * q[..., None, :]).reshape(q.shape[:-1] + (16,))
+    pairs = products[..., _ROT_A] + products[..., _ROT_B] * _ROT_SIGN
+    pairs *= 2.0
+    diagonal = pairs[..., ::4]  # entries 0, 4, 8
+    np.subtract(1.0, diagonal, out=diagonal)
+    m = np.zeros(q.shape[:-1] + (4, 4))
+    m[..., :3, :3] = pairs.reshape(q.shape[:-1] + (3, 3))
+    m[..., 3, 3] = 1.0
     return m
 
 
@@ -132,7 +138,9 @@ def inverse(m) -> np.ndarray:
 def matrix_from_srt(scale, quat, trans) -> np.ndarray:
     """S·R·T like D3DXMatrixTransformation without centres; broadcasts to (..., 4, 4)."""
     s, q, t = _f64(scale), _f64(quat), _f64(trans)
-    batch = np.broadcast_shapes(s.shape[:-1], q.shape[:-1], t.shape[:-1])
+    batch = s.shape[:-1]  # np.broadcast_shapes costs more than the common case's test
+    if not batch == q.shape[:-1] == t.shape[:-1]:
+        batch = np.broadcast_shapes(s.shape[:-1], q.shape[:-1], t.shape[:-1])
     m = _rotation_quaternion64(q)  # fresh: broadcast (a copy) only when s or t have more axes
     if m.shape[:-2] != batch:
         m = np.broadcast_to(m, batch + (4, 4)).copy()

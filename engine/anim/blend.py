@@ -38,7 +38,7 @@ def blend_locals(contributions, rest: LocalPose, rest_locals: np.ndarray,
     n = rest_locals.shape[0]
     if len(contributions) == 1:
         only = contributions[0]
-        if np.all(only.weight == 1.0) and (not only.high or priority_blend == 1.0):
+        if (only.weight == 1.0).all() and (not only.high or priority_blend == 1.0):
             # One track at full weight: the blend would return its pose unchanged.
             m = only.pose.matrices()
             return np.where(only.animated[:, None, None], m, rest_locals).astype(np.float32)

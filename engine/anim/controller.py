@@ -224,7 +224,7 @@ class AnimationController:
         contributions = []
         for k, s in enumerate(self._set_of):
             w = self._weight[k] * self._enabled[k]
-            if s < 0 or not np.any(w > 0.0):
+            if s < 0 or not (w > 0.0).any():
                 continue
             bound = self._sets[s]
             pose = sample_pose(bound, self._position[k])

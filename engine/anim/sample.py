@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from xframe import d3dx
 from xframe.anim.srt import LocalPose
-from xframe.anim.tracks import BoundSet, Channel
+from xframe.anim.tracks import BoundSet, Channel, KeyIndex
 
 
 def sample_pose(bound: BoundSet, seconds) -> LocalPose:
@@ -22,14 +22,17 @@ def sample_pose(bound: BoundSet, seconds) -> LocalPose:
     """
     ticks = np.asarray(seconds, dtype=np.float64).reshape(-1) * bound.ticks_per_second
     c = len(ticks)
+    i0, i1, u, h = _segments(bound.keys, ticks, bound.period_ticks)
     out = []
-    for ch, base, sampler in ((bound.scale, bound.base.scale, _lerp),
-                              (bound.rotation, bound.base.rotation, _slerp),
-                              (bound.translation, bound.base.translation, _translation)):
+    for ch, base, sampler, (a, b, key0, _, _) in zip(
+            (bound.scale, bound.rotation, bound.translation),
+            (bound.base.scale, bound.base.rotation, bound.base.translation),
+            (_lerp, _slerp, _translation), bound.keys.parts):
         arr = np.empty((c,) + base.shape)
         arr[:] = base  # the rest values under every query (broadcast_to + copy is slower)
         if len(ch):
-            arr[:, ch.frames] = sampler(ch, *_segments(ch, ticks, bound.period_ticks))
+            j0, j1 = (i0[:, a:b], i1[:, a:b]) if not key0 else (i0[:, a:b] - key0, i1[:, a:b] - key0)
+            arr[:, ch.frames] = sampler(ch, j0, j1, u[:, a:b], h[:, a:b])
         out.append(arr)
     return LocalPose(scale=out[0], rotation=out[1], translation=out[2])
 
@@ -40,19 +43,23 @@ def sample_locals(bound: BoundSet, seconds) -> np.ndarray:
     return np.where(bound.animated[:, None, None], m, bound.rest_locals).astype(np.float32)
 
 
-def _segments(ch: Channel, ticks: np.ndarray, period: float):
-    """Key pair (i0, i1) around each query and the fraction u in [0, 1], all (C, M)."""
+def _segments(keys: KeyIndex, ticks: np.ndarray, period: float):
+    """Key pair (i0, i1) around each query and the fraction u in [0, 1], all (C, M), for the
+    rows of every channel at once (indices into keys.times)."""
     # plain ufuncs (np.minimum / np.maximum) instead of np.clip and broadcast_to: the same
     # values, without their Python-level wrappers (a third of this function's time)
-    t = np.repeat(ticks[:, None], len(ch), axis=1)
+    t = np.repeat(ticks[:, None], len(keys), axis=1)
     if period > 0.0:
-        t = np.where(ch.closed, np.mod(t, period), t)
-    t = np.minimum(np.maximum(t, ch.t_first), ch.t_last)
-    i0 = np.searchsorted(ch.search, t + ch.row_shift, side="right") - 1
-    i0 = np.minimum(np.maximum(i0, ch.first), ch.last)
-    i1 = np.minimum(i0 + 1, ch.last)
-    t0 = ch.times[i0]
-    h = ch.times[i1] - t0
+        t = np.where(keys.closed, np.mod(t, period), t)
+    t = np.minimum(np.maximum(t, keys.t_first), keys.t_last)
+    i0 = np.empty(t.shape, np.intp)
+    for a, b, key0, search, row_shift in keys.parts:
+        if b > a:  # each channel searches its own keys, shifted per row as when alone
+            i0[:, a:b] = np.searchsorted(search, t[:, a:b] + row_shift, side="right") + (key0 - 1)
+    i0 = np.minimum(np.maximum(i0, keys.first), keys.last)
+    i1 = np.minimum(i0 + 1, keys.last)
+    t0 = keys.times[i0]
+    h = keys.times[i1] - t0
     u = np.where(h > 0.0, (t - t0) / np.where(h > 0.0, h, 1.0), 0.0)
     return i0, i1, np.minimum(np.maximum(u, 0.0), 1.0), h
 

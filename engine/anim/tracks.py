@@ -62,6 +62,41 @@ class Channel:
 
 
 @dataclass(frozen=True, eq=False)
+class KeyIndex:
+    """The rows of the three channels (scale, rotation, translation) side by side, so that
+    the sampler finds every row's key pair and fraction in one pass: per-row arrays of all
+    rows, key indices into ``times`` (the channels' key times concatenated), and per channel
+    its rows, its first key there and its own sorted search (its row shifts kept, so each
+    query compares the same numbers a channel alone would)."""
+
+    first: np.ndarray       # (M,) each row's first and last key in times
+    last: np.ndarray
+    t_first: np.ndarray     # (M,)
+    t_last: np.ndarray
+    closed: np.ndarray      # (M,) bool
+    times: np.ndarray       # (K,)
+    parts: tuple            # per channel: (row start, row stop, first key, search, row_shift)
+
+    def __len__(self) -> int:
+        return len(self.first)
+
+
+def key_index(channels) -> KeyIndex:
+    rows = keys = 0
+    parts, first, last = [], [], []
+    for ch in channels:
+        parts.append((rows, rows + len(ch), keys, ch.search, ch.row_shift))
+        first.append(ch.first + keys)
+        last.append(ch.last + keys)
+        rows, keys = rows + len(ch), keys + len(ch.times)
+    return KeyIndex(first=np.concatenate(first), last=np.concatenate(last),
+                    t_first=np.concatenate([ch.t_first for ch in channels]),
+                    t_last=np.concatenate([ch.t_last for ch in channels]),
+                    closed=np.concatenate([ch.closed for ch in channels]),
+                    times=np.concatenate([ch.times for ch in channels]), parts=tuple(parts))
+
+
+@dataclass(frozen=True, eq=False)
 class BoundSet:
     source: AnimationSet
     rotation: Channel       # rows that move; constant rows are already in base
@@ -71,6 +106,7 @@ class BoundSet:
     rest_locals: np.ndarray  # (N, 4, 4) the FrameTransformMatrix values
     animated: np.ndarray    # (N,) bool: frames with keys of any kind in this set
     period_ticks: float
+    keys: KeyIndex          # scale, rotation and translation rows together, in that order
 
     @property
     def name(self) -> str:
@@ -98,15 +134,18 @@ def bind_set(hierarchy: Hierarchy, aset: AnimationSet) -> BoundSet:
                 rows[kind].append((frame, times, values, anim))
     animated = np.zeros(len(hierarchy), dtype=bool)
     animated[list(seen)] = True
+    scale, rotation = _channel(rows["scale"], 3), _channel(rows["rotation"], 4)
+    translation = _channel(rows["translation"], 3, tangents=True)
     return BoundSet(
         source=aset,
-        rotation=_channel(rows["rotation"], 4),
-        scale=_channel(rows["scale"], 3),
-        translation=_channel(rows["translation"], 3, tangents=True),
+        rotation=rotation,
+        scale=scale,
+        translation=translation,
         base=LocalPose(**base),
         rest_locals=hierarchy.locals,
         animated=animated,
         period_ticks=aset.period_ticks,
+        keys=key_index((scale, rotation, translation)),
     )
 
 

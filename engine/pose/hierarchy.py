@@ -35,6 +35,10 @@ class Hierarchy:
     order: np.ndarray = field(init=False, repr=False)
     levels: tuple[tuple[np.ndarray, np.ndarray], ...] = field(init=False, repr=False)
     _by_name: dict[str, int] = field(init=False, repr=False)
+    # world_matrices' walk in parent-first order: per level the (start, stop) of its frames
+    # there and their parents' positions there, and the way back to file order
+    _runs: tuple[tuple[int, int, np.ndarray], ...] = field(init=False, repr=False)
+    _back: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         names = tuple(self.names)
@@ -55,6 +59,11 @@ class Hierarchy:
         for d in range(1, int(depth.max(initial=0)) + 1):
             child = np.flatnonzero(depth == d)
             levels.append((child, parents[child]))
+        back = np.empty(n, np.intp)
+        back[order] = np.arange(n)
+        bounds = np.searchsorted(depth[order], np.arange(len(levels) + 2))
+        runs = tuple((int(bounds[d]), int(bounds[d + 1]), back[parents[order[bounds[d]:bounds[d + 1]]]])
+                     for d in range(1, len(levels) + 1))
         by_name: dict[str, int] = {}
         for i, name in enumerate(names):
             # .x names should be unique; if not, the first frame in file order wins (as a
@@ -64,7 +73,8 @@ class Hierarchy:
         parents.setflags(write=False)
         local.setflags(write=False)
         for k, v in (("names", names), ("parents", parents), ("locals", local), ("depth", depth),
-                     ("order", order), ("levels", tuple(levels)), ("_by_name", by_name)):
+                     ("order", order), ("levels", tuple(levels)), ("_by_name", by_name),
+                     ("_runs", runs), ("_back", back)):
             object.__setattr__(self, k, v)
 
     def __len__(self) -> int:
@@ -95,13 +105,16 @@ class Hierarchy:
 
         ``locals`` defaults to the FrameTransformMatrix values (the rest pose).
         """
-        out = np.array(self.locals if locals is None else locals, dtype=np.float32, copy=True)
-        if out.shape[-3:] != (len(self), 4, 4):
-            raise HierarchyError(f"locals have shape {out.shape}, expected (..., {len(self)}, 4, 4)")
-        # Parents of level d are all finished after level d-1, so each level is one matmul.
-        for child, parent in self.levels:
-            out[..., child, :, :] = np.matmul(out[..., child, :, :], out[..., parent, :, :])
-        return out
+        src = np.asarray(self.locals if locals is None else locals, dtype=np.float32)
+        if src.shape[-3:] != (len(self), 4, 4):
+            raise HierarchyError(f"locals have shape {src.shape}, expected (..., {len(self)}, 4, 4)")
+        # Parents of level d are all finished after level d-1, so each level is one matmul; in
+        # parent-first order a level's frames are one slice, combined in place.
+        out = src[..., self.order, :, :]  # a copy
+        for start, stop, parents in self._runs:
+            level = out[..., start:stop, :, :]
+            np.matmul(level, out[..., parents, :, :], out=level)
+        return out[..., self._back, :, :]
 
 
 def _depths(parents: np.ndarray, names: tuple[str, ...]) -> np.ndarray:
