@@ -294,9 +294,12 @@ class XScene:
     def pose(self, scene: DrawList) -> None:
         """Pose as the controller stands (the viewer advances and edits its tracks itself);
         `posed` keeps this pose's (local, combined) matrices."""
-        locals_ = self.controller.local_matrices()
-        worlds = self.hierarchy.world_matrices(locals_)
-        self.posed = (locals_, worlds)
+        if not self.sets and getattr(self, "posed", None) is not None:
+            locals_, worlds = self.posed  # no animation sets: the rest pose, every frame
+        else:
+            locals_ = self.controller.local_matrices()
+            worlds = self.hierarchy.world_matrices(locals_)
+            self.posed = (locals_, worlds)
         slots, frames = self._rigid
         scene.worlds[slots] = worlds[frames]  # every rigid instance at once (static.x: 202)
         done = {}
