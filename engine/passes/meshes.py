@@ -32,6 +32,20 @@ def forward_defines(state: RenderState, features=(), immediate: bool = False) ->
     return defines
 
 
+def lean_varyings(defines: dict[str, object]) -> dict[str, object]:
+    """`defines` (variants included) with what lets forward.wgsl drop varyings its fragment
+    stage would not read: NO_WORLD_POS unless pixel fog, clip planes tested per fragment or
+    the world-position check variant read it; LEAN_TC (two coordinates, no flat stage values)
+    for the plain stage, unless the stage-output check variant writes the whole stage."""
+    out = dict(defines)
+    if not ("WORLD_POSITION_OUT" in defines or ("FOG" in defines and "FOG_VERTEX" not in defines)
+            or ("CLIP_PLANES" in defines and "CLIP_DISTANCES" not in defines)):
+        out["NO_WORLD_POS"] = 1
+    if "STAGE_PLAIN" in defines and "STAGE_OUT" not in defines:
+        out["LEAN_TC"] = 1
+    return out
+
+
 class MeshPass:
     """Pipeline + draw loop under one D3D9 RenderState; draws sorted by texture group then mesh
     and kept in a render bundle per view (recorded again only when a texture group changes)."""
@@ -122,7 +136,7 @@ class MeshPass:
             return pipe
         ctx, sg = self.sg.ctx, self.sg
         variant = self.variant + (("STAGE_PLAIN",) if plain else ())
-        defines = forward_defines(self.state, self.features, immediate) | dict.fromkeys(variant, 1)
+        defines = lean_varyings(forward_defines(self.state, self.features, immediate) | dict.fromkeys(variant, 1))
         pipe = self._pipelines[key] = state_pipeline(
             ctx, ("forward", *sorted(defines.items())), lambda: ctx.shaders.get(SHADER, defines), self.state,
             self.color_format, self.depth_format, self.sample_count,

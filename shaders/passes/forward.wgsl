@@ -24,15 +24,24 @@ enable clip_distances;
 var<immediate> draw_slot: u32;
 #endif
 
+// Varyings the fragment stage does not read are left out (MeshPass's lean_varyings): each one
+// costs llvmpipe a plane equation per triangle and an interpolation per pixel (tiny.x's frame
+// 6 % faster without the world position and the general stage's)
 struct VsOut {
   @builtin(position) clip: vec4f,
+#ifndef NO_WORLD_POS
   @location(0) world_pos: vec3f,
+#endif
   // Direct3D 9's vertex colours: lighting is per vertex and Gouraud-interpolated, as the
   // fixed-function pipeline does it (lighting.wgsl); diffuse clamped, with the material's alpha
   @location(1) diffuse: vec4f,
+#ifdef LEAN_TC
+  @location(2) tc: vec2f,  // the plain stage's texture coordinates
+#else
   @location(2) tc: vec4f,  // texture stage 0's output (material.wgsl's stage_coords)
-  @location(3) specular: vec3f,  // added after the texture stage (unlit: the emissive)
   @location(4) @interpolate(flat) stage: vec4f,  // frames, frame shown, count, flags (stage_of)
+#endif
+  @location(3) specular: vec3f,  // added after the texture stage (unlit: the emissive)
 #ifdef FOG_VERTEX
   @location(5) fog: f32,  // D3D9 vertex fog: the factor at the vertices, interpolated
 #endif
@@ -45,11 +54,17 @@ struct VsOut {
 // a fragment stage cannot take clip distances: VsOut's other members, kept in step with it
 struct FsIn {
   @builtin(position) clip: vec4f,
+#ifndef NO_WORLD_POS
   @location(0) world_pos: vec3f,
+#endif
   @location(1) diffuse: vec4f,
+#ifdef LEAN_TC
+  @location(2) tc: vec2f,
+#else
   @location(2) tc: vec4f,
-  @location(3) specular: vec3f,
   @location(4) @interpolate(flat) stage: vec4f,
+#endif
+  @location(3) specular: vec3f,
 #ifdef FOG_VERTEX
   @location(5) fog: f32,
 #endif
@@ -111,14 +126,20 @@ fn vs_main(@location(0) pos: vec3f, @location(1) normal: vec3f, @location(2) uv:
 #endif
   var out: VsOut;
   out.clip = frame.view_proj * wp;
+#ifndef NO_WORLD_POS
   out.world_pos = wp.xyz;
+#endif
 #ifdef BILLBOARD
   let world_normal = n;
 #else
   let world_normal = normal_matrix(o.world) * n;
 #endif
   let mi = object_materials[obj];
+#ifdef LEAN_TC
+  out.tc = stage_coords(mi, uv, wp.xyz, world_normal).xy;
+#else
   out.tc = stage_coords(mi, uv, wp.xyz, world_normal);
+#endif
   let diffuse = materials[mi].diffuse;
   let emissive = materials[mi].emissive;
   if (emissive.w > 0.5) {  // lit
@@ -129,7 +150,9 @@ fn vs_main(@location(0) pos: vec3f, @location(1) normal: vec3f, @location(2) uv:
     out.diffuse = diffuse;
     out.specular = emissive.rgb;
   }
+#ifndef LEAN_TC
   out.stage = stage_of(mi);
+#endif
 #ifdef FOG_VERTEX
   out.fog = fog_factor(fog_distance((frame.view * wp).xyz));
 #endif
@@ -155,8 +178,14 @@ fn fs_main(in: FsIn) -> FsOut {
   out.color = in.tc;
   return out;
 #endif
+#ifndef NO_WORLD_POS
   clip_test(in.world_pos);
+#endif
+#ifdef LEAN_TC
+  let tex = sample_stage(vec4f(in.tc, 0.0, 0.0), vec4f(0.0));  // the plain stage reads t.xy
+#else
   let tex = sample_stage(in.tc, in.stage);
+#endif
   let alpha = in.diffuse.a * tex.a;
   alpha_test(alpha);
   var rgb = in.diffuse.rgb * tex.rgb + in.specular;  // COLOROP MODULATE, then the specular add
