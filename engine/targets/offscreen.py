@@ -55,8 +55,14 @@ class OffscreenTarget:
             label="readback", size=self._row * self.height,
             usage=wgpu.BufferUsage.COPY_DST | wgpu.BufferUsage.MAP_READ)
 
+    def _not_mapped(self) -> None:
+        if self._readback.map_state != "unmapped":
+            raise RuntimeError("the target's frame is mapped (a mapped() block is still open): "
+                               "read it there, or after leaving the block")
+
     def sync(self) -> None:
         """Wait until the GPU has finished everything submitted (reads back one texel)."""
+        self._not_mapped()
         enc = self.ctx.device.create_command_encoder(label="sync")
         enc.copy_texture_to_buffer({"texture": self.color},
                                    {"buffer": self._readback, "offset": 0, "bytes_per_row": self._row},
@@ -72,6 +78,7 @@ class OffscreenTarget:
         the with-block (the buffer is unmapped on leaving it, and the next frame's copy
         overwrites it). One copy of the frame into memory instead of read()'s two; waits for
         the GPU."""
+        self._not_mapped()
         device = self.ctx.device
         enc = device.create_command_encoder(label="readback")
         enc.copy_texture_to_buffer(

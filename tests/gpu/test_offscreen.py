@@ -60,6 +60,8 @@ def test_mapped_view_and_read_into_give_the_frame_without_allocating(gpu):
     out = np.zeros((h, w, 4), np.uint8)
     assert tgt.read(out=out) is out and np.array_equal(out, pixels)
     with tgt.mapped():  # the buffer was unmapped on leaving the block: it maps again
-        pass
+        for nested in (tgt.read, tgt.sync):
+            with pytest.raises(RuntimeError, match="mapped"):
+                nested()  # a clear error, not wgpu's from inside the map
     with pytest.raises(ValueError, match="shape"):
         tgt.read(out=np.zeros((h, w, 3), np.uint8))
