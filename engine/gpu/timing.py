@@ -1,9 +1,13 @@
 """Per-pass GPU time from timestamp queries, read back without stalling the frame.
 
-A ring of readback buffers: frame N resolves its queries into ring[N % K] and maps it; the
-result is collected a few frames later when the map has completed. A slot still in flight when
-its turn comes again means that frame is not timed (counted in `dropped`), never waited for.
-Without the timestamp-query feature, `available` is False and every GPU time is None.
+Frames write their passes' timestamps one after another into a batch's query set; the batch is
+resolved, copied and mapped once when BATCH frames have filled it, and its times are collected
+a frame or two later, when the map has completed, while the next batch fills. Per frame that
+leaves only the timestamp writes themselves: the resolve, the copy, the map and its collection
+cost 0.18 ms of CPU a frame on lavapipe when done for every frame (tiny.x's `render()` 0.58 ms
+against 0.40 without timestamps, A, B, B, A). A batch still being read back when its turn comes
+again means those frames are not timed (counted in `dropped`), never waited for. Without the
+timestamp-query feature, `available` is False and every GPU time is None.
 """
 from __future__ import annotations
 
@@ -13,7 +17,8 @@ from collections import deque
 import numpy as np
 import wgpu
 
-RING = 3
+BATCH = 8  # frames read back together (GPU times arrive up to this many frames late)
+RING = 2  # batches: one filling while the other is read back
 
 
 def _promise_done(device, promise) -> bool:
@@ -22,16 +27,27 @@ def _promise_done(device, promise) -> bool:
     return promise._state in ("fulfilled", "pending-fulfilled")
 
 
-class _Slot:
-    __slots__ = ("names", "promise", "readback", "resolve")
+class _Batch:
+    __slots__ = ("frames", "promise", "query_set", "readback", "resolve", "sealed", "used")
 
-    def __init__(self, device, nbytes):
-        self.resolve = device.create_buffer(label="timestamps-resolve", size=nbytes,
+    def __init__(self, device, count):
+        self.query_set = device.create_query_set(label="pass-timestamps", type="timestamp", count=count)
+        self.resolve = device.create_buffer(label="timestamps-resolve", size=count * 8,
                                             usage=wgpu.BufferUsage.QUERY_RESOLVE | wgpu.BufferUsage.COPY_SRC)
-        self.readback = device.create_buffer(label="timestamps-readback", size=nbytes,
+        self.readback = device.create_buffer(label="timestamps-readback", size=count * 8,
                                              usage=wgpu.BufferUsage.COPY_DST | wgpu.BufferUsage.MAP_READ)
         self.promise = None
-        self.names: tuple[str, ...] = ()
+        self.reset()
+
+    def reset(self) -> None:
+        self.frames: list[tuple[str, ...]] = []  # each timed frame's passes, in query order
+        self.used = 0  # queries written: two a pass, frame after frame
+        self.sealed = False  # resolved and copied: mapped after this frame's submission
+
+    def seal(self, encoder) -> None:
+        encoder.resolve_query_set(self.query_set, 0, self.used, self.resolve, 0)
+        encoder.copy_buffer_to_buffer(self.resolve, 0, self.readback, 0, 8 * self.used)
+        self.sealed = True
 
 
 class PassTimer:
@@ -50,15 +66,11 @@ class PassTimer:
         self._build(ctx.device)
 
     def _build(self, device) -> None:
-        self._frame = 0
-        self._active: _Slot | None = None
+        self._active: _Batch | None = None
+        self._filling = 0
         self._names: list[str] = []
-        if not self.available:
-            self.query_set, self._ring = None, []
-            return
-        count = 2 * self.max_passes
-        self.query_set = device.create_query_set(label="pass-timestamps", type="timestamp", count=count)
-        self._ring = [_Slot(device, count * 8) for _ in range(RING)]
+        self._base = 0
+        self._ring = [_Batch(device, 2 * self.max_passes * BATCH) for _ in range(RING)] if self.available else []
 
     # --- recording ------------------------------------------------------------------------------
     def begin_frame(self) -> None:
@@ -67,22 +79,23 @@ class PassTimer:
         self._cpu_start: dict[str, float] = {}
         self._active = None
         if self.available:
-            slot = self._ring[self._frame % RING]
-            if slot.promise is not None:  # still in flight from RING frames ago: skip, never wait
+            batch = self._ring[self._filling]
+            if batch.sealed and batch.promise is None:  # its frame was never submitted
+                batch.reset()
+            if batch.promise is not None:  # still read back: skip, never wait
                 self.dropped += 1
             else:
-                self._active = slot
-        self._frame += 1
+                self._active, self._base = batch, batch.used
 
     def timestamp_writes(self, name: str) -> dict | None:
         """The `timestamp_writes` for a pass named `name` (None when not timed this frame)."""
         if self._active is None or len(self._names) >= self.max_passes:
             self._names.append(name)
             return None
-        i = len(self._names)
+        i = self._base + 2 * len(self._names)
         self._names.append(name)
-        return {"query_set": self.query_set, "beginning_of_pass_write_index": 2 * i,
-                "end_of_pass_write_index": 2 * i + 1}
+        return {"query_set": self._active.query_set, "beginning_of_pass_write_index": i,
+                "end_of_pass_write_index": i + 1}
 
     def cpu_begin(self, name: str) -> None:
         self._cpu_start[name] = time.perf_counter()
@@ -91,48 +104,61 @@ class PassTimer:
         self.cpu_ms[name] = (time.perf_counter() - self._cpu_start.pop(name)) * 1e3
 
     def end_frame(self, encoder) -> None:
-        """Resolve this frame's queries into its ring slot (call before finishing `encoder`)."""
-        slot = self._active
-        if slot is None:
+        """Count this frame into its batch, and resolve the batch when it is full (call before
+        finishing `encoder`)."""
+        batch = self._active
+        if batch is None:
             return
         n = min(len(self._names), self.max_passes)
-        if n == 0:
-            self._active = None
-            return
-        encoder.resolve_query_set(self.query_set, 0, 2 * n, slot.resolve, 0)
-        encoder.copy_buffer_to_buffer(slot.resolve, 0, slot.readback, 0, 16 * n)
-        slot.names = tuple(self._names[:n])
+        if n:
+            batch.frames.append(tuple(self._names[:n]))
+            batch.used += 2 * n
+        if len(batch.frames) == BATCH:  # at most max_passes a frame: the query set is full
+            batch.seal(encoder)
 
     def after_submit(self) -> None:
-        slot, self._active = self._active, None
-        if slot is not None and slot.names:
+        batch, self._active = self._active, None
+        if batch is not None and batch.sealed and batch.promise is None:
             # "READ" makes wgpu-py 0.32 submit an empty command buffer first (a workaround for
             # wgpu-native#305), which waits for the frame on lavapipe: 23 ms per frame at 1000
             # draws. The resolve copy is already in this frame's submission, so no sync is needed.
-            slot.promise = slot.readback.map_async("READ_NOSYNC", 0, 16 * len(slot.names))
+            batch.promise = batch.readback.map_async("READ_NOSYNC", 0, 8 * batch.used)
+            self._filling = (self._filling + 1) % RING
 
     # --- results --------------------------------------------------------------------------------
     def collect(self) -> None:
-        """Pick up every finished slot (cheap; never blocks)."""
+        """Pick up every batch read back (cheap; never blocks)."""
         device = self.ctx.device
-        for slot in self._ring:
-            if slot.promise is None or not _promise_done(device, slot.promise):
+        for batch in self._ring:
+            if batch.promise is None or not _promise_done(device, batch.promise):
                 continue
-            slot.promise.sync_wait()  # already fulfilled: returns at once
-            ticks = np.frombuffer(slot.readback.read_mapped(0, 16 * len(slot.names), copy=False), np.uint64)
-            slot.readback.unmap()
-            slot.promise = None
-            begin, end = ticks[0::2].astype(np.int64), ticks[1::2].astype(np.int64)
-            # timestamps are nanoseconds in WebGPU; a reversed pair (clock domain change) is unusable
-            self.gpu_ms = {n: (float(e - b) / 1e6 if e >= b else None)
-                           for n, b, e in zip(slot.names, begin, end)}
-            if all(v is not None for v in self.gpu_ms.values()):
-                self.totals.append(sum(self.gpu_ms.values()))
+            batch.promise.sync_wait()  # already fulfilled: returns at once
+            ticks = np.frombuffer(batch.readback.read_mapped(0, 8 * batch.used, copy=False), np.uint64)
+            ticks = ticks.astype(np.int64)
+            batch.readback.unmap()
+            batch.promise = None
+            at = 0
+            for names in batch.frames:
+                begin, end = ticks[at:at + 2 * len(names):2], ticks[at + 1:at + 2 * len(names):2]
+                at += 2 * len(names)
+                # timestamps are nanoseconds in WebGPU; a reversed pair (clock domain change) is unusable
+                self.gpu_ms = {n: (float(e - b) / 1e6 if e >= b else None) for n, b, e in zip(names, begin, end)}
+                if all(v is not None for v in self.gpu_ms.values()):
+                    self.totals.append(sum(self.gpu_ms.values()))
+            batch.reset()
 
     def wait_all(self, timeout_s: float = 5.0) -> None:
-        """Tests and benchmarks: wait (bounded) until every in-flight slot has been collected."""
+        """Tests and benchmarks: read back every timed frame, the batch still filling too, and
+        wait (bounded) until all of them are collected."""
+        batch = self._ring[self._filling] if self._ring else None
+        if batch is not None and batch.frames and not batch.sealed and batch.promise is None:
+            encoder = self.ctx.device.create_command_encoder(label="timestamps")
+            batch.seal(encoder)  # its frames' queries were written by earlier submissions
+            self.ctx.queue.submit([encoder.finish()])
+            batch.promise = batch.readback.map_async("READ_NOSYNC", 0, 8 * batch.used)
+            self._filling = (self._filling + 1) % RING
         deadline = time.perf_counter() + timeout_s
-        while any(s.promise is not None for s in self._ring) and time.perf_counter() < deadline:
+        while any(b.promise is not None for b in self._ring) and time.perf_counter() < deadline:
             self.ctx.device._poll(True)
             self.collect()
 

@@ -91,3 +91,33 @@ def test_bench_scene_arguments_fail_in_one_line(gpu, capsys, argv, message):
     assert main(["bench", "--frames", "1", "--size", "8x8", *argv]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and message in err
+
+
+def test_timestamps_are_read_back_a_batch_at_a_time_and_every_frame_is_timed(gpu):
+    from xframe.gpu import timing
+    from xframe.targets.offscreen import OffscreenTarget
+
+    if not gpu.caps.timestamps:
+        pytest.skip("the adapter has no timestamp queries")
+    timer = timing.PassTimer(gpu)
+    tgt = OffscreenTarget(gpu, 16, 16)
+    frames = 2 * timing.BATCH + 3  # two whole batches and part of a third
+    maps = 0
+    for f in range(frames):
+        timer.begin_frame()
+        enc = gpu.device.create_command_encoder()
+        for name in ("a", "b") if f % 2 else ("a",):
+            rp = enc.begin_render_pass(color_attachments=[{"view": tgt.color_view, "load_op": "clear",
+                                                           "store_op": "store", "clear_value": (0, 0, 0, 1)}],
+                                       timestamp_writes=timer.timestamp_writes(name))
+            rp.end()
+        timer.end_frame(enc)
+        gpu.queue.submit([enc.finish()])
+        timer.after_submit()
+        maps += any(b.promise is not None for b in timer._ring)
+        gpu.device._poll(True)
+    assert maps <= 2 * 3  # mapped once a batch (and seen in flight for a frame or two), not every frame
+    timer.wait_all()
+    assert len(timer.totals) == frames and timer.dropped == 0  # the partial batch too
+    last = {"a", "b"} if (frames - 1) % 2 else {"a"}  # the latest frame's passes, not a batch's union
+    assert set(timer.gpu_ms) == last and all(v is not None and v >= 0 for v in timer.gpu_ms.values())
