@@ -16,15 +16,10 @@ from collections import deque
 
 import numpy as np
 import wgpu
+from xframe.gpu.mapping import fulfilled
 
 BATCH = 8  # frames read back together (GPU times arrive up to this many frames late)
 RING = 2  # batches: one filling while the other is read back
-
-
-def _promise_done(device, promise) -> bool:
-    # wgpu-py 0.32 only advances map_async when the device is polled; poll without blocking.
-    device._poll(False)
-    return promise._state in ("fulfilled", "pending-fulfilled")
 
 
 class _Batch:
@@ -130,7 +125,7 @@ class PassTimer:
         """Pick up every batch read back (cheap; never blocks)."""
         device = self.ctx.device
         for batch in self._ring:
-            if batch.promise is None or not _promise_done(device, batch.promise):
+            if batch.promise is None or not fulfilled(device, batch.promise):
                 continue
             batch.promise.sync_wait()  # already fulfilled: returns at once
             ticks = np.frombuffer(batch.readback.read_mapped(0, 8 * batch.used, copy=False), np.uint64)

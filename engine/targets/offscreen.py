@@ -12,6 +12,7 @@ from contextlib import contextmanager
 import numpy as np
 import wgpu
 from xframe.gpu.executor import GpuTexture
+from xframe.gpu.mapping import map_read
 
 FORMATS = {"srgb": wgpu.TextureFormat.rgba8unorm_srgb, "linear": wgpu.TextureFormat.rgba8unorm}
 ROW_ALIGN = 256  # WebGPU's bytes_per_row alignment for texture-to-buffer copies
@@ -68,7 +69,7 @@ class OffscreenTarget:
                                    {"buffer": self._readback, "offset": 0, "bytes_per_row": self._row},
                                    (1, 1, 1))
         self.ctx.queue.submit([enc.finish()])
-        self._readback.map_sync(wgpu.MapMode.READ, 0, 4)
+        map_read(self.ctx.device, self._readback, 0, 4)
         self._readback.unmap()
 
     @contextmanager
@@ -86,7 +87,7 @@ class OffscreenTarget:
             {"buffer": self._readback, "offset": 0, "bytes_per_row": self._row, "rows_per_image": self.height},
             (self.width, self.height, 1))
         self.ctx.queue.submit([enc.finish()])
-        self._readback.map_sync(wgpu.MapMode.READ)
+        map_read(self.ctx.device, self._readback)
         try:
             raw = np.frombuffer(self._readback.read_mapped(copy=False), np.uint8)
             yield raw.reshape(self.height, self._row)[:, : self.width * 4].reshape(self.height, self.width, 4)
