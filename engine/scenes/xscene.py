@@ -26,6 +26,7 @@ from xframe.pose.palette import palette
 from xframe.skin.methods import SOFTWARE_HINT, SkinMethod, too_many_bones
 from xframe.skin.software import skin_vertices
 from xframe.skin.weights import SkinError, SkinWeights, build_skin
+from xframe.vertex_cache import vertex_cache_order
 
 
 def hierarchy_of(xf) -> tuple[Hierarchy, dict[int, int]]:
@@ -261,6 +262,10 @@ class XScene:
             world = np.eye(4, dtype=np.float32) if xm.skin else worlds[xm.frame]
             posed = self.posed_vertices(xm, worlds)[0] if xm.skin else xm.positions
             for mat, idx in xm.subsets:
+                if xm.skin and self.materials[mat].diffuse[3] >= 1.0:
+                    # drawn opaque: its triangles in vertex-cache order, as the SDK's skinned
+                    # meshes are converted (D3DXMESHOPT_VERTEXCACHE); blended ones keep the file's
+                    idx = vertex_cache_order(idx)
                 meshes.append(MeshData(f"{xm.name}/{self.materials[mat].name}", xm.positions, xm.normals,
                                        xm.uvs, idx))
                 placed.append((len(meshes) - 1, mat, world))
