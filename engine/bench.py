@@ -4,7 +4,8 @@ Each record: {"scenario", "n", "cpu_ms", "gpu_ms", "frame_ms", "width", "height"
 "driver"}
 (the scene scenarios add "file" and "readback"; api-cost is a table of calls instead, its
 record described in xframe.api_cost). cpu_ms is scene update + encoding + submit;
-gpu_ms the sum of the frame's pass timestamps (None without timestamp queries); frame_ms the
+gpu_ms the sum of the frame's pass timestamps, over the timed frames (one in
+xframe.gpu.timing.EVERY, from the first measured one; None without timestamp queries); frame_ms the
 whole frame including waiting for the GPU: a 1-texel read-back fence each frame, like the peers
 in ../shared/peers, or with readback the whole frame copied back to memory, like Panda3D's.
 """
@@ -68,6 +69,8 @@ def bench_draws(ctx, n: int, width: int, height: int, frames: int) -> dict:
     target = OffscreenTarget(ctx, width, height)
     renderer = SceneRenderer(ctx, scene, target.format)
     cpu, wall = [], []
+    first = renderer.timer.frame + WARMUP
+    renderer.timer.sample_from(first)
     for f in range(WARMUP + frames):
         t0 = time.perf_counter()
         _spin_all(scene, base, f * 0.01)
@@ -78,10 +81,8 @@ def bench_draws(ctx, n: int, width: int, height: int, frames: int) -> dict:
         if f >= WARMUP:
             cpu.append((t1 - t0) * 1e3)
             wall.append((t2 - t0) * 1e3)
-    timer = renderer.timer
-    timer.wait_all()
-    gpu = list(timer.totals)[-frames:] if timer.available else []
-    return record("draws", n, cpu, gpu, wall, width, height, ctx)
+    renderer.timer.wait_all()
+    return record("draws", n, cpu, renderer.timer.totals_from(first), wall, width, height, ctx)
 
 
 def record(scenario, n, cpu, gpu, wall, width, height, ctx) -> dict:
@@ -159,6 +160,8 @@ def bench_skinning_gpu(method: str):
         target = OffscreenTarget(ctx, width, height)
         renderer = SceneRenderer(ctx, scene, target.format)
         cpu, wall = [], []
+        first = renderer.timer.frame + WARMUP
+        renderer.timer.sample_from(first)
         for f in range(WARMUP + frames):
             t0 = time.perf_counter()
             ctl.advance_time(1 / 60)
@@ -172,7 +175,7 @@ def bench_skinning_gpu(method: str):
                 cpu.append((t1 - t0) * 1e3)
                 wall.append((time.perf_counter() - t0) * 1e3)
         renderer.timer.wait_all()
-        gpu = list(renderer.timer.totals)[-frames:] if renderer.timer.available else []
+        gpu = renderer.timer.totals_from(first)
         return record(f"skinning-{'vs' if method == 'vertex-shader' else method}", n, cpu, gpu, wall,
                       width, height, ctx)
     return run
@@ -203,6 +206,8 @@ def bench_scene(ctx, n: int, width: int, height: int, frames: int, file: str = "
     target = OffscreenTarget(ctx, width, height)
     renderer = SceneRenderer(ctx, scene, target.format)
     cpu, wall = [], []
+    first = renderer.timer.frame + WARMUP
+    renderer.timer.sample_from(first)
     for f in range(WARMUP + frames):
         t0 = time.perf_counter()
         animate(scene, f / 60)
@@ -217,7 +222,7 @@ def bench_scene(ctx, n: int, width: int, height: int, frames: int, file: str = "
             cpu.append((t1 - t0) * 1e3)
             wall.append((time.perf_counter() - t0) * 1e3)
     renderer.timer.wait_all()
-    gpu = list(renderer.timer.totals)[-frames:] if renderer.timer.available else []
+    gpu = renderer.timer.totals_from(first)
     used = len({i.material for i in scene.instances})
     return record(scenario, n, cpu, gpu, wall, width, height, ctx) | {"file": file, "readback": readback,
                                                                        "materials": used}

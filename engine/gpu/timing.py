@@ -1,13 +1,15 @@
-"""Per-pass GPU time from timestamp queries, read back without stalling the frame.
+"""Per-pass GPU time from timestamp queries, sampled, and read back without stalling the frame.
 
-Frames write their passes' timestamps one after another into a batch's query set; the batch is
-resolved, copied and mapped once when BATCH frames have filled it, and its times are collected
-a frame or two later, when the map has completed, while the next batch fills. Per frame that
-leaves only the timestamp writes themselves: the resolve, the copy, the map and its collection
-cost 0.18 ms of CPU a frame on lavapipe when done for every frame (tiny.x's `render()` 0.58 ms
-against 0.40 without timestamps, A, B, B, A). A batch still being read back when its turn comes
-again means those frames are not timed (counted in `dropped`), never waited for. Without the
-timestamp-query feature, `available` is False and every GPU time is None.
+One frame in EVERY is timed: lavapipe pays for timestamps on the GPU side too (static.x's fenced
+frame 0.896 / 0.926 and tiny.x's ~0.96 of their time without them, A, B, B, A; the demo's
+0.996), so a frame that is not measured is not slowed. Timed frames write their passes'
+timestamps one after another into a batch's query set; the batch is resolved, copied and mapped
+once when BATCH timed frames have filled it, and its times are collected a frame or two later,
+when the map has completed, while the next batch fills. Resolving, copying, mapping and
+collecting every frame cost 0.18 ms of CPU a frame on lavapipe (tiny.x's `render()` 0.58 ms
+against 0.40 without timestamps). A batch still being read back when its turn comes again means
+that frame is not timed (counted in `dropped`), never waited for. Without the timestamp-query
+feature, `available` is False and every GPU time is None.
 """
 from __future__ import annotations
 
@@ -18,7 +20,8 @@ import numpy as np
 import wgpu
 from xframe.gpu.mapping import fulfilled
 
-BATCH = 8  # frames read back together (GPU times arrive up to this many frames late)
+EVERY = 4  # one frame in this many is timed (1: every frame; benchmarks of GPU time set it)
+BATCH = 4  # timed frames read back together (GPU times arrive up to EVERY x BATCH frames late)
 RING = 2  # batches: one filling while the other is read back
 
 
@@ -35,7 +38,7 @@ class _Batch:
         self.reset()
 
     def reset(self) -> None:
-        self.frames: list[tuple[str, ...]] = []  # each timed frame's passes, in query order
+        self.frames: list[tuple[int, tuple[str, ...]]] = []  # each timed frame: number, passes
         self.used = 0  # queries written: two a pass, frame after frame
         self.sealed = False  # resolved and copied: mapped after this frame's submission
 
@@ -46,13 +49,17 @@ class _Batch:
 
 
 class PassTimer:
-    def __init__(self, ctx, max_passes: int = 32):
+    def __init__(self, ctx, max_passes: int = 32, every: int = EVERY):
         self.ctx = ctx
         self.max_passes = max_passes
+        self.every = every  # one frame in `every` is timed
         self.available = ctx.caps.timestamps
-        self.gpu_ms: dict[str, float | None] = {}  # latest completed frame
+        self.gpu_ms: dict[str, float | None] = {}  # latest timed frame
         self.cpu_ms: dict[str, float] = {}  # latest frame's encoding time per pass
-        self.totals: deque[float] = deque(maxlen=1024)  # GPU ms per completed frame (bench medians)
+        self.totals: deque[float] = deque(maxlen=1024)  # GPU ms per timed frame
+        self.timed: deque[tuple[int, float]] = deque(maxlen=1024)  # (frame number, GPU ms)
+        self.frame = 0  # frames begun
+        self._phase = 0  # the timed frames are those numbered phase + k * every
         self.dropped = 0
         self._build(ctx.device)
         ctx.on_rebuild(self)
@@ -73,7 +80,8 @@ class PassTimer:
         self._names = []
         self._cpu_start: dict[str, float] = {}
         self._active = None
-        if self.available:
+        self.frame += 1
+        if self.available and (self.frame - 1 - self._phase) % self.every == 0:
             batch = self._ring[self._filling]
             if batch.sealed and batch.promise is None:  # its frame was never submitted
                 batch.reset()
@@ -106,7 +114,7 @@ class PassTimer:
             return
         n = min(len(self._names), self.max_passes)
         if n:
-            batch.frames.append(tuple(self._names[:n]))
+            batch.frames.append((self.frame - 1, tuple(self._names[:n])))
             batch.used += 2 * n
         if len(batch.frames) == BATCH:  # at most max_passes a frame: the query set is full
             batch.seal(encoder)
@@ -133,13 +141,14 @@ class PassTimer:
             batch.readback.unmap()
             batch.promise = None
             at = 0
-            for names in batch.frames:
+            for frame, names in batch.frames:
                 begin, end = ticks[at:at + 2 * len(names):2], ticks[at + 1:at + 2 * len(names):2]
                 at += 2 * len(names)
                 # timestamps are nanoseconds in WebGPU; a reversed pair (clock domain change) is unusable
                 self.gpu_ms = {n: (float(e - b) / 1e6 if e >= b else None) for n, b, e in zip(names, begin, end)}
                 if all(v is not None for v in self.gpu_ms.values()):
                     self.totals.append(sum(self.gpu_ms.values()))
+                    self.timed.append((frame, self.totals[-1]))
             batch.reset()
 
     def wait_all(self, timeout_s: float = 5.0) -> None:
@@ -156,6 +165,16 @@ class PassTimer:
         while any(b.promise is not None for b in self._ring) and time.perf_counter() < deadline:
             self.ctx.device._poll(True)
             self.collect()
+
+    def sample_from(self, frame: int) -> None:
+        """Time the frame numbered `frame` and every `every`-th after it (a benchmark's first
+        measured frame on)."""
+        self._phase = frame % self.every
+
+    def totals_from(self, frame: int) -> list[float]:
+        """GPU ms of the timed frames numbered `frame` on (the first frame begun is 0): a
+        benchmark's measured frames, its warm-up left out."""
+        return [ms for f, ms in self.timed if f >= frame]
 
     def table(self) -> str:
         """Per-pass timings as a text table (`xframe capture --timings`)."""

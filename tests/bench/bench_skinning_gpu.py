@@ -102,7 +102,7 @@ class Crowd:
         draws = [SkinnedDraw(c, 0, k) for k, c in enumerate(self.chars)]
         self.passes = {m: SkinnedMeshPass(self.scene_gpu, draws, "rgba8unorm-srgb", method=m) for m in (VS, CS)}
         self.targets = {s: self._target(s) for s in (size, SMALL)}
-        self.timer = PassTimer(ctx)
+        self.timer = PassTimer(ctx, every=1)  # every frame timed: the GPU times are the measurement
         self.readback = ctx.device.create_buffer(size=16, usage=wgpu.BufferUsage.COPY_DST | wgpu.BufferUsage.MAP_READ)
 
     def _target(self, size):

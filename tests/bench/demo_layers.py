@@ -65,6 +65,7 @@ def main(argv=None) -> int:
     demo.animate(scene, 1.0)
     target = OffscreenTarget(ctx, w, h)
     renderer = SceneRenderer(ctx, scene, target.format)
+    renderer.timer.every = 1  # every frame timed: the GPU times are the measurement
     renderer.render(target.output, w, h)
     target.sync()
     mirror = renderer.technique("mirror")

@@ -99,7 +99,7 @@ def test_timestamps_are_read_back_a_batch_at_a_time_and_every_frame_is_timed(gpu
 
     if not gpu.caps.timestamps:
         pytest.skip("the adapter has no timestamp queries")
-    timer = timing.PassTimer(gpu)
+    timer = timing.PassTimer(gpu, every=1)
     tgt = OffscreenTarget(gpu, 16, 16)
     frames = 2 * timing.BATCH + 3  # two whole batches and part of a third
     maps = 0
@@ -121,3 +121,30 @@ def test_timestamps_are_read_back_a_batch_at_a_time_and_every_frame_is_timed(gpu
     assert len(timer.totals) == frames and timer.dropped == 0  # the partial batch too
     last = {"a", "b"} if (frames - 1) % 2 else {"a"}  # the latest frame's passes, not a batch's union
     assert set(timer.gpu_ms) == last and all(v is not None and v >= 0 for v in timer.gpu_ms.values())
+
+
+def test_one_frame_in_every_is_timed_from_the_frame_asked_for(gpu):
+    from xframe.gpu import timing
+    from xframe.targets.offscreen import OffscreenTarget
+
+    if not gpu.caps.timestamps:
+        pytest.skip("the adapter has no timestamp queries")
+    timer = timing.PassTimer(gpu, every=4)
+    tgt = OffscreenTarget(gpu, 16, 16)
+    timer.sample_from(6)  # frames 2, 6, 10, ... (a benchmark's first measured frame: 6)
+    writes = []
+    for f in range(15):
+        timer.begin_frame()
+        enc = gpu.device.create_command_encoder()
+        w = timer.timestamp_writes("a")
+        writes.append(w is not None)
+        rp = enc.begin_render_pass(color_attachments=[{"view": tgt.color_view, "load_op": "clear",
+                                                       "store_op": "store", "clear_value": (0, 0, 0, 1)}],
+                                   timestamp_writes=w)
+        rp.end()
+        timer.end_frame(enc)
+        gpu.queue.submit([enc.finish()])
+        timer.after_submit()
+    timer.wait_all()
+    assert [f for f, timed in enumerate(writes) if timed] == [2, 6, 10, 14]
+    assert [f for f, _ in timer.timed] == [2, 6, 10, 14] and len(timer.totals_from(6)) == 3
