@@ -165,6 +165,7 @@ class SceneGpu:
 
     def _build(self, ctx) -> None:
         device, scene = ctx.device, self.scene
+        self._uploaded = None  # the worlds object_buffer holds (None: a fresh buffer, written next)
         self.frame_layout = ctx.pipelines.bind_group_layout("frame", FRAME_ENTRIES)
         self.texture_layout = ctx.pipelines.bind_group_layout("texture", TEXTURE_ENTRIES)
         # meshes drawn only skinned live in xframe.gpu.skinning's buffers, not here
@@ -318,10 +319,17 @@ class SceneGpu:
         self.ctx.queue.write_buffer(self.object_material_buffer, slot * 4, self.object_materials[slot:slot + 1])
 
     def upload_objects(self) -> None:
+        """The objects' worlds (and their planar shadows') into the table, when they changed
+        since the last upload: a write costs wgpu-native a staging copy (~30-100 us a frame),
+        a comparison a few microseconds, and most frames of a still scene change nothing; the
+        planar shadows, which follow the light too, are written every frame."""
         scene = self.scene
         if scene.instances:
             # no copy when worlds is already contiguous float32 (DrawList keeps it so)
-            self.ctx.queue.write_buffer(self.object_buffer, 0, np.ascontiguousarray(scene.worlds, np.float32))
+            worlds = np.ascontiguousarray(scene.worlds, np.float32)
+            if self._uploaded is None or not np.array_equal(worlds, self._uploaded):
+                self.ctx.queue.write_buffer(self.object_buffer, 0, worlds)
+                self._uploaded = worlds.copy()
         if self._shadow_jobs:
             for plane, casters, out in self._shadow_jobs:
                 shadow_worlds(scene.worlds, casters, plane, scene.light.direction, out)
