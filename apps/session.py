@@ -243,9 +243,9 @@ class ViewerSession:
             t = self.timings[m]
             t.frame_ms.append(dt * 1e3)
             t.pose_ms.append(self.pose_ms)
-            totals = self.renderer.timer.totals if self.renderers else None
-            if totals:
-                t.gpu_ms.append(totals[-1])
+            timed = self.renderer.timer.timed if self.renderers else None
+            if timed:
+                t.gpu_ms.append(timed[-1][1])
 
     def _pose(self) -> None:
         t0 = time.perf_counter()

@@ -69,8 +69,7 @@ def bench_draws(ctx, n: int, width: int, height: int, frames: int) -> dict:
     target = OffscreenTarget(ctx, width, height)
     renderer = SceneRenderer(ctx, scene, target.format)
     cpu, wall = [], []
-    first = renderer.timer.frame + WARMUP
-    renderer.timer.sample_from(first)
+    first = renderer.timer.sample_from(renderer.timer.frame + WARMUP)
     for f in range(WARMUP + frames):
         t0 = time.perf_counter()
         _spin_all(scene, base, f * 0.01)
@@ -160,8 +159,7 @@ def bench_skinning_gpu(method: str):
         target = OffscreenTarget(ctx, width, height)
         renderer = SceneRenderer(ctx, scene, target.format)
         cpu, wall = [], []
-        first = renderer.timer.frame + WARMUP
-        renderer.timer.sample_from(first)
+        first = renderer.timer.sample_from(renderer.timer.frame + WARMUP)
         for f in range(WARMUP + frames):
             t0 = time.perf_counter()
             ctl.advance_time(1 / 60)
@@ -206,8 +204,7 @@ def bench_scene(ctx, n: int, width: int, height: int, frames: int, file: str = "
     target = OffscreenTarget(ctx, width, height)
     renderer = SceneRenderer(ctx, scene, target.format)
     cpu, wall = [], []
-    first = renderer.timer.frame + WARMUP
-    renderer.timer.sample_from(first)
+    first = renderer.timer.sample_from(renderer.timer.frame + WARMUP)
     for f in range(WARMUP + frames):
         t0 = time.perf_counter()
         animate(scene, f / 60)

@@ -165,7 +165,9 @@ class SceneGpu:
 
     def _build(self, ctx) -> None:
         device, scene = ctx.device, self.scene
-        self._uploaded = None  # the worlds object_buffer holds (None: a fresh buffer, written next)
+        # the worlds object_buffer holds, and whether it holds them yet (a fresh buffer: no)
+        self._uploaded = np.zeros((len(scene.instances), 4, 4), np.float32)
+        self._written = False
         self.frame_layout = ctx.pipelines.bind_group_layout("frame", FRAME_ENTRIES)
         self.texture_layout = ctx.pipelines.bind_group_layout("texture", TEXTURE_ENTRIES)
         # meshes drawn only skinned live in xframe.gpu.skinning's buffers, not here
@@ -327,9 +329,10 @@ class SceneGpu:
         if scene.instances:
             # no copy when worlds is already contiguous float32 (DrawList keeps it so)
             worlds = np.ascontiguousarray(scene.worlds, np.float32)
-            if self._uploaded is None or not np.array_equal(worlds, self._uploaded):
+            if not (self._written and np.array_equal(worlds, self._uploaded)):
                 self.ctx.queue.write_buffer(self.object_buffer, 0, worlds)
-                self._uploaded = worlds.copy()
+                np.copyto(self._uploaded, worlds)
+                self._written = True
         if self._shadow_jobs:
             for plane, casters, out in self._shadow_jobs:
                 shadow_worlds(scene.worlds, casters, plane, scene.light.direction, out)

@@ -56,8 +56,7 @@ class PassTimer:
         self.available = ctx.caps.timestamps
         self.gpu_ms: dict[str, float | None] = {}  # latest timed frame
         self.cpu_ms: dict[str, float] = {}  # latest frame's encoding time per pass
-        self.totals: deque[float] = deque(maxlen=1024)  # GPU ms per timed frame
-        self.timed: deque[tuple[int, float]] = deque(maxlen=1024)  # (frame number, GPU ms)
+        self.timed: deque[tuple[int, float]] = deque(maxlen=1024)  # (frame number, GPU ms) per timed frame
         self.frame = 0  # frames begun
         self._phase = 0  # the timed frames are those numbered phase + k * every
         self.dropped = 0
@@ -147,8 +146,7 @@ class PassTimer:
                 # timestamps are nanoseconds in WebGPU; a reversed pair (clock domain change) is unusable
                 self.gpu_ms = {n: (float(e - b) / 1e6 if e >= b else None) for n, b, e in zip(names, begin, end)}
                 if all(v is not None for v in self.gpu_ms.values()):
-                    self.totals.append(sum(self.gpu_ms.values()))
-                    self.timed.append((frame, self.totals[-1]))
+                    self.timed.append((frame, sum(self.gpu_ms.values())))
             batch.reset()
 
     def wait_all(self, timeout_s: float = 5.0) -> None:
@@ -166,10 +164,11 @@ class PassTimer:
             self.ctx.device._poll(True)
             self.collect()
 
-    def sample_from(self, frame: int) -> None:
+    def sample_from(self, frame: int) -> int:
         """Time the frame numbered `frame` and every `every`-th after it (a benchmark's first
-        measured frame on)."""
+        measured frame on); returns `frame`."""
         self._phase = frame % self.every
+        return frame
 
     def totals_from(self, frame: int) -> list[float]:
         """GPU ms of the timed frames numbered `frame` on (the first frame begun is 0): a

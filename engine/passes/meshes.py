@@ -18,32 +18,28 @@ from xframe.renderstate import RenderState
 SHADER = "passes/forward.wgsl"
 
 
-def forward_defines(state: RenderState, features=(), immediate: bool = False) -> dict[str, object]:
-    """forward.wgsl's variant defines for `state` (FOG is set only when a fog mode is on;
-    CLIP_DISTANCES where user clip planes are on and the device has `clip-distances`;
-    IMMEDIATE_SLOT for a pipeline whose draws pass their slot as immediate data)."""
-    defines = renderstate.shader_defines(state)
+def forward_defines(state: RenderState, features=(), immediate: bool = False, variants=()) -> dict[str, object]:
+    """forward.wgsl's defines for `state` and the pipeline's `variants` (STAGE_PLAIN, SKINNED,
+    BILLBOARD, the check variants...): FOG only when a fog mode is on; CLIP_DISTANCES where user
+    clip planes are on and the device has `clip-distances`; IMMEDIATE_SLOT for a pipeline whose
+    draws pass their slot as immediate data. And what lets the shader drop varyings its fragment
+    stage would not read (llvmpipe sets each up per triangle): NO_WORLD_POS unless pixel fog,
+    clip planes tested per fragment or the world-position check variant read it; LEAN_TC (two
+    coordinates, no flat stage values) for the plain stage, unless the stage-output check
+    variant writes the whole stage."""
+    defines = renderstate.shader_defines(state) | dict.fromkeys(variants, 1)
     if defines.get("FOG_MODE", "none") != "none":
         defines["FOG"] = 1
     if "CLIP_PLANES" in defines and "clip-distances" in features:
         defines["CLIP_DISTANCES"] = 1
     if immediate:
         defines["IMMEDIATE_SLOT"] = 1  # xframe.gpu.scene.DrawSlots
-    return defines
-
-
-def lean_varyings(defines: dict[str, object]) -> dict[str, object]:
-    """`defines` (variants included) with what lets forward.wgsl drop varyings its fragment
-    stage would not read: NO_WORLD_POS unless pixel fog, clip planes tested per fragment or
-    the world-position check variant read it; LEAN_TC (two coordinates, no flat stage values)
-    for the plain stage, unless the stage-output check variant writes the whole stage."""
-    out = dict(defines)
     if not ("WORLD_POSITION_OUT" in defines or ("FOG" in defines and "FOG_VERTEX" not in defines)
             or ("CLIP_PLANES" in defines and "CLIP_DISTANCES" not in defines)):
-        out["NO_WORLD_POS"] = 1
+        defines["NO_WORLD_POS"] = 1
     if "STAGE_PLAIN" in defines and "STAGE_OUT" not in defines:
-        out["LEAN_TC"] = 1
-    return out
+        defines["LEAN_TC"] = 1
+    return defines
 
 
 class MeshPass:
@@ -136,7 +132,7 @@ class MeshPass:
             return pipe
         ctx, sg = self.sg.ctx, self.sg
         variant = self.variant + (("STAGE_PLAIN",) if plain else ())
-        defines = lean_varyings(forward_defines(self.state, self.features, immediate) | dict.fromkeys(variant, 1))
+        defines = forward_defines(self.state, self.features, immediate, variant)
         pipe = self._pipelines[key] = state_pipeline(
             ctx, ("forward", *sorted(defines.items())), lambda: ctx.shaders.get(SHADER, defines), self.state,
             self.color_format, self.depth_format, self.sample_count,

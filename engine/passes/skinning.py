@@ -28,7 +28,7 @@ from xframe.gpu.skinning import (
 )
 from xframe.graph import BufferDesc
 from xframe.passes.base import ORDER_SKINNED, Layer, Setup, Technique
-from xframe.passes.meshes import SHADER, MeshPass, forward_defines, lean_varyings
+from xframe.passes.meshes import SHADER, MeshPass, forward_defines
 from xframe.renderstate import RenderState
 from xframe.skin.methods import SkinMethod, require_gpu_palette
 
@@ -72,8 +72,8 @@ class SkinnedMeshPass(MeshPass):
         groups = {layouts.GROUP_FRAME: sg.frame_layout, layouts.GROUP_TEXTURE: sg.texture_layout,
                   layouts.GROUP_RENDER: ctx.pipelines.bind_group_layout("render-params", RENDER_ENTRIES),
                   layouts.GROUP_SKIN: ctx.pipelines.bind_group_layout("skin-palette", PALETTE_ENTRIES)}
-        defines = lean_varyings(forward_defines(self.state, self.features, immediate) | {"SKINNED": 1}
-                                | ({"STAGE_PLAIN": 1} if plain else {}))
+        defines = forward_defines(self.state, self.features, immediate,
+                                  ("SKINNED", "STAGE_PLAIN") if plain else ("SKINNED",))
         pipe = self._pipelines[("skinned", plain, immediate)] = state_pipeline(
             ctx, ("forward-skinned", *sorted(defines.items())), lambda: ctx.shaders.get(SHADER, defines), self.state,
             self.color_format, self.depth_format, self.sample_count, padded_layouts(ctx, groups),

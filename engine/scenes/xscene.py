@@ -129,6 +129,7 @@ class XScene:
         self.hierarchy, frame_index = hierarchy_of(xf)
         self.sets = animation_sets_of(xf, ticks_per_second)
         self.controller = AnimationController(self.hierarchy, self.sets, tracks=1)
+        self.posed = None  # (local, combined) matrices of the latest pose (pose())
         if set_name is not None:
             names = [s.name for s in self.sets]
             if set_name not in names:
@@ -299,7 +300,7 @@ class XScene:
     def pose(self, scene: DrawList) -> None:
         """Pose as the controller stands (the viewer advances and edits its tracks itself);
         `posed` keeps this pose's (local, combined) matrices."""
-        if not self.sets and getattr(self, "posed", None) is not None:
+        if not self.sets and self.posed is not None:
             locals_, worlds = self.posed  # no animation sets: the rest pose, every frame
         else:
             locals_ = self.controller.local_matrices()

@@ -87,7 +87,7 @@ class OffscreenTarget:
             {"buffer": self._readback, "offset": 0, "bytes_per_row": self._row, "rows_per_image": self.height},
             (self.width, self.height, 1))
         self.ctx.queue.submit([enc.finish()])
-        map_read(self.ctx.device, self._readback)
+        map_read(device, self._readback)
         try:
             raw = np.frombuffer(self._readback.read_mapped(copy=False), np.uint8)
             yield raw.reshape(self.height, self._row)[:, : self.width * 4].reshape(self.height, self.width, 4)

@@ -24,7 +24,7 @@ enable clip_distances;
 var<immediate> draw_slot: u32;
 #endif
 
-// Varyings the fragment stage does not read are left out (MeshPass's lean_varyings): each one
+// Varyings the fragment stage does not read are left out (xframe.passes.meshes.forward_defines): each one
 // costs llvmpipe a plane equation per triangle and an interpolation per pixel (tiny.x's frame
 // 6 % faster without the world position and the general stage's)
 struct VsOut {

@@ -157,15 +157,14 @@ def test_clip_planes_clip_triangles_where_the_device_can_and_discard_where_it_ca
 @pytest.mark.parametrize("clip", [None, "distances", "discard"])
 @pytest.mark.parametrize("stage", [(), ("STAGE_PLAIN",), ("STAGE_PLAIN", "STAGE_OUT"), ("WORLD_POSITION_OUT",)])
 def test_varyings_the_fragment_stage_does_not_read_are_left_out_and_every_variant_compiles(gpu, fog, clip, stage):
-    from xframe.passes.meshes import SHADER, forward_defines, lean_varyings
+    from xframe.passes.meshes import SHADER, forward_defines
 
     state = RenderState(**({"FOGENABLE": True, "FOGCOLOR": 0xFF808080} if fog != "none" else {}),
                         **({"FOGVERTEXMODE": "LINEAR"} if fog == "vertex" else {}),
                         **({"FOGTABLEMODE": "LINEAR"} if fog == "pixel" else {}),
                         **({"CLIPPLANEENABLE": 1, "CLIPPLANES": [(1.0, 0.0, 0.0, 0.0)]} if clip else {}))
     features = ("clip-distances",) if clip == "distances" else ()
-    base = forward_defines(state, features) | dict.fromkeys(stage, 1)
-    defines = lean_varyings(base)
+    defines = forward_defines(state, features, variants=stage)
     reads_position = (fog == "pixel" or clip == "discard" or "WORLD_POSITION_OUT" in stage)
     assert ("NO_WORLD_POS" not in defines) == reads_position
     assert ("LEAN_TC" in defines) == (stage == ("STAGE_PLAIN",))

@@ -118,7 +118,7 @@ def test_timestamps_are_read_back_a_batch_at_a_time_and_every_frame_is_timed(gpu
         gpu.device._poll(True)
     assert maps <= 2 * 3  # mapped once a batch (and seen in flight for a frame or two), not every frame
     timer.wait_all()
-    assert len(timer.totals) == frames and timer.dropped == 0  # the partial batch too
+    assert len(timer.timed) == frames and timer.dropped == 0  # the partial batch too
     last = {"a", "b"} if (frames - 1) % 2 else {"a"}  # the latest frame's passes, not a batch's union
     assert set(timer.gpu_ms) == last and all(v is not None and v >= 0 for v in timer.gpu_ms.values())
 
