@@ -60,6 +60,7 @@ class SkinnedMeshPass(MeshPass):
         self.method = SkinMethod(method)
         self.characters = list(draws)
         self.crowds = list({id(d.mesh.crowd): d.mesh.crowd for d in self.characters}.values())
+        self._order, self._order_version = [], None
         super().__init__(scene_gpu, color_format, depth_format, sample_count, state=state, draws=())
 
     def pipeline(self, plain: bool = False, immediate: bool = False):
@@ -86,20 +87,28 @@ class SkinnedMeshPass(MeshPass):
         if self.method is SkinMethod.COMPUTE:
             dispatch_all(cpass, self.crowds)
 
+    def _ordered(self) -> list[tuple]:
+        """(draw, its pipeline variant) per character, sorted like MeshPass.commands -- a plain
+        texture stage first, then the draws passing their slot as immediate data, then texture
+        group; worked out again only when a material's texture group or variant changes (the
+        stencil layers encode every frame)."""
+        sg = self.sg
+        if self._order_version != sg.bindings_version:
+            variants = [(d, sg.draw_variant(d.object, d.mesh.geometry.index_count)) for d in self.characters]
+            self._order = sorted(variants, key=lambda dv: (tuple(not v for v in dv[1]), sg.texture_of[dv[0].material]))
+            self._order_version = sg.bindings_version
+        return self._order
+
     def encode(self, rpass, view: ViewUniforms) -> None:
-        """The draw loop (into a render pass or a bundle encoder), one draw per character, sorted
-        like MeshPass.commands: a plain texture stage first, then the draws passing their slot as
-        immediate data."""
+        """The draw loop (into a render pass or a bundle encoder), one draw per character, in
+        `_ordered`'s order."""
         skin_in_vs = self.method is SkinMethod.VERTEX_SHADER
         sg, bound, kind = self.sg, None, None
         if not self.characters:
             rpass.set_pipeline(self.pipeline())
         rpass.set_bind_group(layouts.GROUP_FRAME, view.group)
         rpass.set_bind_group(layouts.GROUP_RENDER, self._params_group)
-        variants = {id(d): sg.draw_variant(d.object, d.mesh.geometry.index_count) for d in self.characters}
-        for d in sorted(self.characters, key=lambda d: (tuple(not v for v in variants[id(d)]),
-                                                        sg.texture_of[d.material])):
-            variant = variants[id(d)]
+        for d, variant in self._ordered():
             if variant != kind:
                 rpass.set_pipeline(self.pipeline(*variant))
                 kind = variant
