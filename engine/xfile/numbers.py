@@ -13,6 +13,9 @@ a time (memory stays a few chunks, not a few copies of the file):
   word, SWAR finds the one lane that is not a digit and checks that it is the point, shifts the
   digits after the point down over it (so the word reads as the digits with a 0 appended) and
   joins the 8 digit lanes in three multiply-and-shift steps (1+1, 2+2, 4+4 digits);
+- when every point of a chunk stands the same d characters before its number's end ("%f" and
+  every fixed-precision exporter), one byte gather per number proves it and one masked shift
+  drops the point for all of them (the per-lane point search is for mixed widths);
 - the two words give ``m`` (the digits, times 10 when there is a point) and ``e`` (the digits
   from the point on, 0 without one), and ``value = m / 10**e``: with ``m < 10**15 < 2**53``
   both operands are exact doubles, so one IEEE division gives the correctly rounded decimal,
@@ -184,20 +187,24 @@ def _fast_chunk(pieces: list):
     windows = np.ndarray((len(text) - 15,), np.complex128, text, strides=(1,))
     pair = windows[ends - 16].view(np.uint64)
     points = b"." in text  # integers only (faces, indices): no point to look for
+    fixed = _fixed_point(text, raw, ends, lanes, other) if points else None
     keep = np.empty(n, np.uint64)
     value = pair[1::2] ^ _ZEROS
-    value &= _KEEP_HI.take(lanes, out=keep)
-    got = _word(value, points)
+    value &= _KEEP_HI.take(lanes, out=keep, mode="wrap")  # lanes 1..15: no check needed
+    got = _word(value, points) if fixed is None else _fixed_word(value, *fixed)
     if got is None:
         return None
     value, e = got
     if longest > 8:
-        got = _first_words(pair, lanes, value, e, points)
+        got = _first_words(pair, lanes, value, e, points, fixed)
         if got is None:
             return None
         value, e = got
     values = value.astype(np.float64)
-    if points:
+    if fixed is not None:  # e: uint8 decimals
+        e |= negative.view(np.uint8) << np.uint8(4)
+        values /= _DIVISORS[e]  # (take with uint8 indices is 5x slower than this)
+    elif points:
         if np.any((lanes == 1) & (e != 0)):
             return None  # a point alone
         e += negative * np.uint64(16)
@@ -211,7 +218,44 @@ def _fast_chunk(pieces: list):
     return [values[a:b] for a, b in itertools.pairwise(bounds)]
 
 
-def _first_words(pair, lanes, value, e, points: bool):
+def _fixed_point(text: bytes, raw, ends, lanes, scratch):
+    """(d, has) when every point of the chunk stands d (1..7) characters before the end of its
+    number, as "%f" and every fixed-precision exporter write them: ``has`` marks the numbers
+    with a point. None otherwise (the general word path then finds each number's point)."""
+    first = text.find(b".")
+    k = int(np.searchsorted(ends, first, side="right"))  # the number holding the first point
+    if k == len(ends):
+        return None
+    d = int(ends[k]) - first - 1
+    if not 0 < d < 8:
+        return None
+    has = lanes > d
+    has &= raw[ends - (d + 1)] == 46
+    # each marked number has its point there; no point anywhere else
+    if np.count_nonzero(has) != np.count_nonzero(np.equal(raw, 46, out=scratch)):
+        return None
+    return d, has
+
+
+def _fixed_word(x: np.ndarray, d: int, has: np.ndarray):
+    """_word where the point is lane 7 - d of every marked number: the lanes before it move up
+    over it, a 0 in front (one masked shift for all numbers), and e is d for marked ones."""
+    through = np.uint64((1 << 8 * (8 - d)) - 1)  # the lanes before the point, and the point
+    below = np.uint64((1 << 8 * (7 - d)) - 1)
+    low = has * through
+    low &= x
+    x ^= low
+    low &= below
+    low <<= _U8
+    x |= low
+    odd = np.add(x, _NOT_DIGIT, out=low)
+    odd &= _HIGH
+    if np.any(odd):
+        return None
+    return _join_digits(x), has.view(np.uint8) * np.uint8(d)
+
+
+def _first_words(pair, lanes, value, e, points: bool, fixed=None):
     """Numbers longer than one word: their first 8 characters joined in front of the last 8;
     only those numbers' words are read when they are few (most exporters write 8 or fewer)."""
     few = np.flatnonzero(lanes > 8)
@@ -219,6 +263,18 @@ def _first_words(pair, lanes, value, e, points: bool):
         few = slice(None)
     high = pair[0::2][few] ^ _ZEROS
     high &= _KEEP_LO[lanes[few]]
+    if fixed is not None:  # the point is in the last word: the first holds digits only
+        got = _word(high, False)
+        if got is None:
+            return None
+        # the last word holds 7 digits of a number with a point, 8 of one without
+        scale = np.where(fixed[1][few], np.uint64(10_000_000), np.uint64(100_000_000))
+        high = got[0]
+        high *= scale
+        last = value[few]
+        last += high
+        value[few] = last
+        return value, e
     got = _word(high, points)
     if got is None:
         return None

@@ -141,3 +141,37 @@ def test_a_forked_child_parses_on_threads_of_its_own(monkeypatch):
         child.kill()
         pytest.fail("the forked child hung on its parent's thread pool")
     assert child.exitcode == 0
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(1, 7), st.lists(st.floats(-999999, 999999, allow_nan=False) | st.integers(0, 10 ** 9)
+                                   .map(int), min_size=1, max_size=60), st.data())
+def test_fixed_precision_chunks_equal_float(decimals, values, data):
+    # what "%f" exporters write: every point the same distance from its number's end, with
+    # integers (counts, indices) among the numbers; the fixed path reads them all
+    from xframe.xfile import numbers
+
+    words = [str(v) if isinstance(v, int) else
+             data.draw(st.sampled_from(["%.{}f", "%+.{}f"])).format(decimals) % v for v in values]
+    run = ";".join(words).encode() + b";,"
+    assert numbers._fast_chunk([run]) is not None  # no fallback: the fast path vouched for it
+    (got,) = parse_runs([run])
+    assert got.tolist() == [float(w) for w in words]
+    assert [math.copysign(1, v) for v in got] == [math.copysign(1, float(w)) for w in words]
+
+
+def test_fixed_precision_is_declined_when_a_point_stands_elsewhere(monkeypatch):
+    from xframe.xfile import numbers
+
+    seen = []
+    fixed = numbers._fixed_point
+    monkeypatch.setattr(numbers, "_fixed_point", lambda *a: seen.append(r := fixed(*a)) or r)
+    for run, expected in ((b"1.500000;2.25;-0.000001;", [1.5, 2.25, -0.000001]),  # mixed widths
+                          (b"1.5;25;0.25;", [1.5, 25.0, 0.25]),
+                          (b"12.5;3;-4.5;", [12.5, 3.0, -4.5])):  # one width: taken
+        (got,) = parse_runs([run])
+        assert got.tolist() == expected
+    assert [s is None for s in seen] == [True, True, False]
+    for bad in (b"1.5;2.5.5;", b"1.5;2.5e;", b"1.5;-2-5;"):
+        with pytest.raises(BadNumber):
+            parse_runs([bad])
