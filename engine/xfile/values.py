@@ -115,37 +115,32 @@ class ValueReader:
         window = cur.window()
         mark = cur.mark()
         starts, lengths, size = _walk(cur, items, counters, window, 0, mark, what, 0)
-        block = window[:n * size].reshape(n, size) if n * size <= len(window) else None
-        if block is not None and all((block[:, starts[j]] == window[starts[j]]).all()
-                                     for j in counters):
-            # every record laid out like the first: strided views; a count is the first
-            # record's (checked by _walk) in every record
-            columns = []
+        uniform = n * size <= len(window) and all(
+            (window[starts[j]:starts[j] + n * size:size] == window[starts[j]]).all()
+            for j in counters)
+        gathered = []
+        if uniform:  # every record laid out like the first: strided views
+            block = window[:n * size].reshape(n, size)
             for j, item in enumerate(items):
-                s = starts[j]
-                if j in counters:
-                    values = np.full(n, window[s], item.prim.dtype)
-                else:
-                    values = cur.convert(block[:, s:s + lengths[j]], item.prim,
-                                         f"{what}.{'.'.join(item.path)}",
-                                         _strided(cur, mark, size, s, lengths[j]))
-                columns.append((item.path, values.reshape(_column_shape(item, n))))
-            cur.skip(n * size)
-            return _nest(columns)
-        # find each record's start, then one fancy index per leaf
-        offs = np.empty((n, len(items)), np.int64)
-        lens = np.empty((n, len(items)), np.int64)
-        p = 0
-        for i in range(n):
-            o, ln, p = _walk(cur, items, counters, window, p, mark, what, i)
-            offs[i], lens[i] = o, ln
+                col = block[:, starts[j]:starts[j] + lengths[j]]
+                gathered.append((item, col, _strided(cur, mark, size, starts[j], lengths[j])))
+            used = n * size
+        else:  # find each record's start, then one fancy index per leaf
+            offs = np.empty((n, len(items)), np.int64)
+            lens = np.empty((n, len(items)), np.int64)
+            p = 0
+            for i in range(n):
+                o, ln, p = _walk(cur, items, counters, window, p, mark, what, i)
+                offs[i], lens[i] = o, ln
+            for j, item in enumerate(items):
+                index = ranges(offs[:, j], lens[:, j])
+                gathered.append((item, window[index], _indexed(cur, mark, index)))
+            used = p
         columns = []
-        for j, item in enumerate(items):
-            index = ranges(offs[:, j], lens[:, j])
-            values = cur.convert(window[index], item.prim, f"{what}.{'.'.join(item.path)}",
-                                 _indexed(cur, mark, index))
+        for item, col, where in gathered:
+            values = cur.convert(col, item.prim, f"{what}.{'.'.join(item.path)}", where)
             columns.append((item.path, values.reshape(_column_shape(item, n))))
-        cur.skip(p)
+        cur.skip(used)
         return _nest(columns)
 
 
