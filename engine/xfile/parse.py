@@ -7,6 +7,7 @@ format it reads; template members are read by ValueReader, driven by the templat
 from __future__ import annotations
 
 from .cursor import Cursor
+from .fast_read import FastReaders
 from .header import Header
 from .templates import Member, Template, Templates, primitive
 from .tokens import (
@@ -47,6 +48,7 @@ class _Parser:
         self.declared: dict[str, Template] = {}
         self.templates = Templates(self.declared, stream.float_bits, stream.source)
         self.reader = ValueReader(self.cur, self.templates)
+        self.fast = FastReaders(self.templates)
 
     def fail(self, tok, expected: str):
         return self.cur.error(tok[2], f"expected {expected}, found {describe(tok)}")
@@ -123,7 +125,10 @@ class _Parser:
         path = f"{paths[-1]}/{_label(obj)}" if paths else _label(obj)
         paths.append(path)
         if template is not None:
-            obj.values = self.reader.read(self.templates.layout(template), path)
+            fast = self.fast.get(template)
+            values = self.fast.read(fast, cur) if fast is not None else None
+            obj.values = values if values is not None else \
+                self.reader.read(self.templates.layout(template), path)
         return obj
 
     def reference(self) -> Reference:
