@@ -45,7 +45,7 @@ def build_key(ctx, obj: DataObject) -> AnimationKey:
     timed = list(cols[1].values()) if len(cols) == 2 and isinstance(cols[1], dict) else []
     if len(timed) != 2:
         raise fail(ctx, obj, "keys: expected TimedFloatKeys records (time, nValues, values)")
-    times = numbers(ctx, obj, cols[0], (-1,), "keys.time").astype(np.uint32)
+    times = numbers(ctx, obj, cols[0], (-1,), "keys.time").astype(np.uint32, copy=False)
     counts = numbers(ctx, obj, timed[0], (-1,), "keys.tfkeys.nValues")
     flat = numbers(ctx, obj, timed[1], (-1,), "keys.tfkeys.values")
     width = KEY_WIDTHS[key_type]

@@ -3,14 +3,20 @@
 tiny.x's 234 objects are 47 AnimationKey, 35 SkinWeights and 48 FrameTransformMatrix among
 them, and the general reader (values.py) spends most of a load's parsing on them: a few dozen
 Python steps and numpy calls per member, for any template. Here each of the three is read in a
-handful of steps when its template is exactly the standard one (as declared in the file, or
-not declared at all) and its numbers are what they should be: every count an integer the data
-holds, every record of an AnimationKey laid out like the first, every DWORD whole. Anything
-else returns None with the cursor where it was, and the general reader reads the object again,
-giving its values or the error it names; so these readers decide nothing the general one does
-not (tests/xfile/test_xfile_fast_read.py compares the two on every corpus file and fixture).
+few steps when its template is exactly the standard one (as declared in the file, or not
+declared at all): the counts are checked as the numbers are taken, and what needs numpy (that
+every record of an AnimationKey is laid out like the first, that times and vertex indices are
+whole DWORDs, the conversions to the template's types) is done once for all objects of a kind
+when the parse ends (`finish`), instead of a handful of small numpy calls per object. An object
+whose counts do not fit declines at once (the cursor where it was, the general reader reads
+it); a failed check at the end, or any error during such a parse, makes the parser read the
+whole file again with the general reader alone, whose values or first error in file order are
+then what the load gives. So these readers decide nothing the general one does not
+(tests/xfile/test_xfile_fast_read.py compares the two on every corpus file and fixture).
 """
 from __future__ import annotations
+
+import itertools
 
 import numpy as np
 
@@ -25,13 +31,17 @@ def _whole(value: float) -> bool:
 
 
 class FastReaders:
-    """The fast reader of a template, or None: decided once per template of a file."""
+    """The fast reader of a template (or None), decided once per template of a file, and the
+    checks and conversions its objects left for `finish`."""
 
     def __init__(self, templates: Templates):
         self.templates = templates
         self.float = primitive("FLOAT", templates.float_bits).dtype
         self._chosen: dict[int, object] = {}
         self._standard: dict[str, bool] = {}
+        self.keys: list = []  # (the keys dict to fill, the (n, 2 + count) block, count)
+        self.skins: list = []  # (the values dict to fill, the numbers after nWeights, n)
+        self.matrices: list = []  # (the values dict to fill, the 16 numbers)
 
     def get(self, template):
         key = id(template)
@@ -63,6 +73,63 @@ class FastReaders:
             cur.chunk, cur.k, cur.segs, cur.i = saved
         return values
 
+    def finish(self) -> bool:
+        """Every deferred check and conversion, in bulk; False when a check fails (the caller
+        then reads the file with the general reader alone)."""
+        return self._finish_keys() and self._finish_skins() and self._finish_matrices()
+
+    def _finish_keys(self) -> bool:
+        if not self.keys:
+            return True
+        blocks = [b for _, b, _ in self.keys]
+        sizes = [len(b) for b in blocks]
+        counts = np.repeat(np.array([c for *_, c in self.keys]), sizes)
+        if (np.concatenate([b[:, 1] for b in blocks]) != counts).any():
+            return False  # a record whose count differs from its key's first
+        times = np.concatenate([b[:, 0] for b in blocks])
+        whole = times.astype(np.uint32)
+        if (whole != times).any():
+            return False
+        counts = counts.astype(np.uint32)
+        # the values of keys of one width (16 for matrices, 4, 3) converted together, then
+        # each key's rows sliced off in order (slices: np.split costs microseconds a piece)
+        values = {width: [np.concatenate([b[:, 2:] for b in blocks if b.shape[1] == width])
+                          .astype(self.float), 0] for width in {b.shape[1] for b in blocks}}
+        for (keys, block, _), a, b in zip(self.keys, *_bounds(sizes)):
+            keys["time"] = whole[a:b]
+            keys["tfkeys"]["nValues"] = counts[a:b]
+            rows = values[block.shape[1]]
+            keys["tfkeys"]["values"] = rows[0][rows[1]:rows[1] + len(block)].reshape(-1)
+            rows[1] += len(block)
+        return True
+
+    def _finish_skins(self) -> bool:
+        if not self.skins:
+            return True
+        sizes = [n for *_, n in self.skins]
+        indices = np.concatenate([w[:n] for _, w, n in self.skins])
+        whole = indices.astype(np.uint32)
+        if (whole != indices).any():
+            return False
+        weights = np.concatenate([w[n:2 * n] for _, w, n in self.skins]).astype(self.float)
+        offsets = np.stack([w[2 * n:2 * n + 16] for _, w, n in self.skins]).astype(self.float)
+        for (values, _, _), a, b, offset in zip(self.skins, *_bounds(sizes), offsets):
+            values["vertexIndices"], values["weights"] = whole[a:b], weights[a:b]
+            values["matrixOffset"] = offset
+        return True
+
+    def _finish_matrices(self) -> bool:
+        if self.matrices:
+            for (values, _), m in zip(self.matrices, np.stack([w for _, w in self.matrices])
+                                      .astype(self.float)):
+                values["frameMatrix"] = m
+        return True
+
+
+def _bounds(sizes: list[int]):
+    ends = list(itertools.accumulate(sizes))
+    return [0, *ends[:-1]], ends
+
 
 def _window(cur, least: int):
     """The numbers from the cursor on (merged across tokens), or None when fewer than least."""
@@ -83,17 +150,10 @@ def _animation_key(fast: FastReaders, cur) -> dict | None:
     end = 2 + n * size
     if end > len(w):
         return None
-    block = w[2:end].reshape(n, size)
-    if not (block[:, 1] == count).all():
-        return None
-    times = block[:, 0]
-    whole = times.astype(np.uint32)
-    if (whole != times).any():
-        return None
+    keys = {"time": None, "tfkeys": {"nValues": None, "values": None}}
+    fast.keys.append((keys, w[2:end].reshape(n, size), count))
     cur.skip(end)
-    return {"keyType": int(key_type), "nKeys": n, "keys": {
-        "time": whole, "tfkeys": {"nValues": np.full(n, int(count), np.uint32),
-                                  "values": block[:, 2:].astype(fast.float).reshape(-1)}}}
+    return {"keyType": int(key_type), "nKeys": n, "keys": keys}
 
 
 def _skin_weights(fast: FastReaders, cur) -> dict | None:
@@ -111,22 +171,21 @@ def _skin_weights(fast: FastReaders, cur) -> dict | None:
     end = 1 + 2 * n + 16
     if end > len(w):
         return None
-    indices = w[1:1 + n]
-    whole = indices.astype(np.uint32)
-    if (whole != indices).any():
-        return None
+    values = {"transformNodeName": tok[1], "nWeights": n, "vertexIndices": None,
+              "weights": None, "matrixOffset": None}
+    fast.skins.append((values, w[1:end], n))
     cur.skip(end)
-    return {"transformNodeName": tok[1], "nWeights": n, "vertexIndices": whole,
-            "weights": w[1 + n:1 + 2 * n].astype(fast.float),
-            "matrixOffset": w[1 + 2 * n:end].astype(fast.float)}
+    return values
 
 
 def _frame_transform(fast: FastReaders, cur) -> dict | None:
     w = _window(cur, 16)
     if w is None:
         return None
+    values = {"frameMatrix": None}
+    fast.matrices.append((values, w[:16]))
     cur.skip(16)
-    return {"frameMatrix": w[:16].astype(fast.float)}
+    return values
 
 
 _READERS = {"AnimationKey": _animation_key, "SkinWeights": _skin_weights,

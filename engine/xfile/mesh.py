@@ -166,8 +166,8 @@ def _skin_header(ctx, obj, mesh):
 def _skin_weights(ctx, obj, mesh):
     v = members(ctx, obj, 5)
     bone = v[0] if isinstance(v[0], str) else ""
-    index = numbers(ctx, obj, v[2], (-1,), "vertexIndices").astype(np.uint32)
-    weights = numbers(ctx, obj, v[3], (-1,), "weights").astype(np.float32)
+    index = numbers(ctx, obj, v[2], (-1,), "vertexIndices").astype(np.uint32, copy=False)
+    weights = numbers(ctx, obj, v[3], (-1,), "weights").astype(np.float32, copy=False)
     offset = numbers(ctx, obj, v[4], (16,), "matrixOffset").astype(np.float64).reshape(4, 4)
     bad = index >= len(mesh.positions)
     dropped = int(bad.sum())

@@ -7,6 +7,7 @@ format it reads; template members are read by ValueReader, driven by the templat
 from __future__ import annotations
 
 from .cursor import Cursor
+from .errors import XFileError
 from .fast_read import FastReaders
 from .header import Header
 from .templates import Member, Template, Templates, primitive
@@ -34,7 +35,13 @@ MAX_DEPTH = 256  # objects nested deeper than this are rejected (real skeletons 
 
 
 def parse_stream(stream, header: Header | None = None) -> Tree:
-    return _Parser(stream).parse(header)
+    # with the fast readers first (fast_read.py); a file they cannot vouch for, or one with an
+    # error anywhere, is read again by the general reader alone, whose result is the answer
+    try:
+        tree = _Parser(stream, fast=True).parse(header)
+    except XFileError:
+        tree = None
+    return tree if tree is not None else _Parser(stream, fast=False).parse(header)
 
 
 def _label(obj: DataObject) -> str:
@@ -42,13 +49,13 @@ def _label(obj: DataObject) -> str:
 
 
 class _Parser:
-    def __init__(self, stream):
+    def __init__(self, stream, fast: bool = False):
         self.stream = stream
         self.cur = Cursor(stream)
         self.declared: dict[str, Template] = {}
         self.templates = Templates(self.declared, stream.float_bits, stream.source)
         self.reader = ValueReader(self.cur, self.templates)
-        self.fast = FastReaders(self.templates)
+        self.fast = FastReaders(self.templates) if fast else None
 
     def fail(self, tok, expected: str):
         return self.cur.error(tok[2], f"expected {expected}, found {describe(tok)}")
@@ -59,7 +66,7 @@ class _Parser:
             raise self.fail(tok, expected)
         return tok
 
-    def parse(self, header: Header | None) -> Tree:
+    def parse(self, header: Header | None) -> Tree | None:
         cur = self.cur
         objects: list[DataObject] = []
         stack: list[DataObject] = []
@@ -105,6 +112,8 @@ class _Parser:
             else:
                 where = f"in {_label(top)}" if top is not None else "at top level"
                 raise self.fail(tok, f"a data object, a reference or '}}' {where}")
+        if self.fast is not None and not self.fast.finish():
+            return None
         return Tree(self.stream.source, header, dict(self.declared), objects)
 
     def open_object(self, stack: list[DataObject], paths: list[str]) -> DataObject:
@@ -125,7 +134,7 @@ class _Parser:
         path = f"{paths[-1]}/{_label(obj)}" if paths else _label(obj)
         paths.append(path)
         if template is not None:
-            fast = self.fast.get(template)
+            fast = self.fast.get(template) if self.fast is not None else None
             values = self.fast.read(fast, cur) if fast is not None else None
             obj.values = values if values is not None else \
                 self.reader.read(self.templates.layout(template), path)

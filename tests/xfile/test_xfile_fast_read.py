@@ -68,13 +68,26 @@ def test_fixtures_read_the_same(path, monkeypatch):
     _check(path.read_bytes(), monkeypatch)
 
 
-def _outcomes(monkeypatch) -> list:
-    """What each fast read gave: True (values) or False (declined)."""
-    seen = []
-    real = fast_read.FastReaders.read
-    monkeypatch.setattr(fast_read.FastReaders, "read",
-                        lambda self, read, cur: seen.append(r := real(self, read, cur)) or r)
-    return seen
+class _Outcomes:
+    """Records the fast reads of a parse: `taken()` is, per fast read, whether its values are
+    in the tree the load gives (read at once, and the fast parse's deferred checks held)."""
+
+    def __init__(self, monkeypatch):
+        self.reads, self.finished = [], []
+        read, finish = fast_read.FastReaders.read, fast_read.FastReaders.finish
+        monkeypatch.setattr(fast_read.FastReaders, "read", lambda s, r, cur: self._read(read(s, r, cur)))
+        monkeypatch.setattr(fast_read.FastReaders, "finish", lambda s: self._finish(finish(s)))
+
+    def _read(self, values):
+        self.reads.append(values is not None)
+        return values
+
+    def _finish(self, ok: bool) -> bool:
+        self.finished.append(ok)
+        return ok
+
+    def taken(self) -> list[bool]:
+        return [r and self.finished == [True] for r in self.reads]
 
 
 KEYS = [  # (body, taken by the fast reader)
@@ -95,9 +108,9 @@ KEYS = [  # (body, taken by the fast reader)
 def test_animation_keys_read_the_same(body, taken, monkeypatch):
     text = f"xof 0303txt 0032\nAnimationSet s {{ Animation a {{ AnimationKey {{ {body} }} {{ f }} }} }}\n"
     _check(text.encode(), monkeypatch)
-    seen = _outcomes(monkeypatch)
+    seen = _Outcomes(monkeypatch)
     _tree(text.encode(), True, monkeypatch)
-    assert [r is not None for r in seen] == [taken]
+    assert seen.taken() == [taken]
 
 
 IDENTITY = "1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1;;"
@@ -112,9 +125,9 @@ def test_skin_weights_read_the_same(body, taken, monkeypatch):
             "Mesh m { 3; 0;0;0;, 1;0;0;, 0;1;0;; 1; 3;0,1,2;;\n"
             f"XSkinMeshHeader {{ 1; 1; 1; }} SkinWeights {{ {body} }} }} }}\n")
     _check(text.encode(), monkeypatch)
-    seen = _outcomes(monkeypatch)
+    seen = _Outcomes(monkeypatch)
     _tree(text.encode(), True, monkeypatch)
-    assert [r is not None for r in seen] == [True, taken]  # the frame's matrix, the weights
+    assert seen.taken() == [taken, taken]  # the frame's matrix and the weights: one parse
 
 
 def test_a_template_declared_otherwise_is_read_by_the_general_reader(monkeypatch):
