@@ -8,8 +8,9 @@ a time (memory stays a few chunks, not a few copies of the file):
 - three byte comparisons mark the bytes of numbers (in a run, a byte above ``,`` other than
   ``;``, or a ``+``) and one comparison of neighbours gives every number's first byte and the
   byte after its last;
-- the 16 bytes that end each number are gathered as one 16-byte item (two little-endian uint64
-  words, unaligned views of the text, no copy) and the bytes before the number masked off; per
+- the 8 bytes that end each number are gathered as one little-endian uint64 word (from an
+  unaligned view of the text, no copy), the 8 before them only for the numbers longer than a
+  word, and the bytes before the number masked off; per
   word, SWAR finds the one lane that is not a digit and checks that it is the point, shifts the
   digits after the point down over it (so the word reads as the digits with a 0 appended) and
   joins the 8 digit lanes in three multiply-and-shift steps (1+1, 2+2, 4+4 digits);
@@ -184,19 +185,21 @@ def _fast_chunk(pieces: list):
     longest = int(lanes.max()) if n else 0
     if n and (int(lanes.min()) < 1 or longest > _MAX_LANES):
         return None  # a sign alone, or more digits than a double holds exactly
-    windows = np.ndarray((len(text) - 15,), np.complex128, text, strides=(1,))
-    pair = windows[ends - 16].view(np.uint64)
+    # every 8-byte word of the text (unaligned views, no copy): a number's last 8 bytes are
+    # the word 8 before its end, the 8 before those (only long numbers read them) 16 before
+    words = np.ndarray((len(text) - 7,), np.uint64, text, strides=(1,))
     points = b"." in text  # integers only (faces, indices): no point to look for
     fixed = _fixed_point(text, raw, ends, lanes, other) if points else None
     keep = np.empty(n, np.uint64)
-    value = pair[1::2] ^ _ZEROS
+    value = words[ends - 8]  # (take would copy the overlapping view first)
+    value ^= _ZEROS
     value &= _KEEP_HI.take(lanes, out=keep, mode="wrap")  # lanes 1..15: no check needed
     got = _word(value, points) if fixed is None else _fixed_word(value, *fixed)
     if got is None:
         return None
     value, e = got
     if longest > 8:
-        got = _first_words(pair, lanes, value, e, points, fixed)
+        got = _first_words(words, ends, lanes, value, e, points, fixed)
         if got is None:
             return None
         value, e = got
@@ -255,13 +258,14 @@ def _fixed_word(x: np.ndarray, d: int, has: np.ndarray):
     return _join_digits(x), has.view(np.uint8) * np.uint8(d)
 
 
-def _first_words(pair, lanes, value, e, points: bool, fixed=None):
+def _first_words(words, ends, lanes, value, e, points: bool, fixed=None):
     """Numbers longer than one word: their first 8 characters joined in front of the last 8;
     only those numbers' words are read when they are few (most exporters write 8 or fewer)."""
     few = np.flatnonzero(lanes > 8)
     if 2 * len(few) > len(lanes):
         few = slice(None)
-    high = pair[0::2][few] ^ _ZEROS
+    high = words[ends[few] - 16]
+    high ^= _ZEROS
     high &= _KEEP_LO[lanes[few]]
     if fixed is not None:  # the point is in the last word: the first holds digits only
         got = _word(high, False)
