@@ -33,7 +33,7 @@ _IDENTITY = np.eye(4)
 
 
 class _Context:
-    def __init__(self, tree: Tree, base_dir: Path | None, texture_dirs=()):
+    def __init__(self, tree: Tree, base_dir: Path | None, texture_dirs=(), every=None):
         self.tree = tree
         self.source = tree.source
         self.base_dir = base_dir
@@ -43,7 +43,7 @@ class _Context:
         for obj in tree.objects:  # top level wins over nested objects of the same name
             if obj.name:
                 self.by_name.setdefault(obj.name, obj)
-        for obj in tree.walk():
+        for obj in every if every is not None else tree.walk():
             if obj.name:
                 self.by_name.setdefault(obj.name, obj)
             if obj.guid:
@@ -142,19 +142,20 @@ def build_frame(ctx, obj: DataObject) -> Frame:
 
 
 def build(tree: Tree, base_dir: Path | None = None, texture_dirs=()) -> XFile:
-    ctx = _Context(tree, base_dir, texture_dirs)
     every = list(tree.walk())
-    ticks = next((o for o in every if o.kind == "AnimTicksPerSecond"), None)
+    ctx = _Context(tree, base_dir, texture_dirs, every)
+    kinds = [o.kind for o in every]
+    ticks = next((o for o, k in zip(every, kinds) if k == "AnimTicksPerSecond"), None)
     if ticks is not None:
         value = members(ctx, ticks, 1)[0]
         if not isinstance(value, int) or value <= 0:
             raise fail(ctx, ticks, f"expected a positive tick rate, found {value}")
         ctx.ticks_per_second, ctx.ticks_source = value, "file"
     frames = [build_frame(ctx, o) for o in tree.objects if o.kind == "Frame"]
-    meshes = [ctx.mesh(o, None) for o in every if o.kind == "Mesh"]
-    materials = [ctx.material(o) for o in every if o.kind == "Material"]
+    meshes = [ctx.mesh(o, None) for o, k in zip(every, kinds) if k == "Mesh"]
+    materials = [ctx.material(o) for o, k in zip(every, kinds) if k == "Material"]
     sets = [build_animation_set(ctx, o) for o in tree.objects if o.kind == "AnimationSet"]
-    odd = [o for o in every if o.template is None or not is_standard(o.kind)]
+    odd = [o for o, k in zip(every, kinds) if o.template is None or not is_standard(k)]
     unknown = Counter(o.type for o in odd)
     declared = {o.type for o in odd if o.template is not None}
     _check_bones(ctx, frames, meshes)
@@ -167,7 +168,7 @@ def build(tree: Tree, base_dir: Path | None = None, texture_dirs=()) -> XFile:
         frames=frames, meshes=meshes, materials=materials,
         animation_sets=sets, ticks_per_second=ctx.ticks_per_second,
         ticks_per_second_source=ctx.ticks_source, textures=list(ctx.textures.values()),
-        unknown_objects=dict(unknown), counts=dict(Counter(o.kind for o in every)),
+        unknown_objects=dict(unknown), counts=dict(Counter(kinds)),
         warnings=ctx.warnings)
 
 
