@@ -23,7 +23,7 @@ class Cursor:
     def __init__(self, stream):
         self.stream = stream
         self.tokens = stream.tokens
-        self._peek = self.tokens + [(EOF, None, stream.end)]  # EOF at the end: peek is one index
+        self.peeks = self.tokens + [(EOF, None, stream.end)]  # EOF at the end: peek is one index
         self.i = 0  # next token
         self.chunk = _EMPTY  # current numbers; the unread ones start at k
         self.k = 0
@@ -34,10 +34,10 @@ class Cursor:
 
     # -- tokens ---------------------------------------------------------------------------
     def peek(self):
-        return self._peek[self.i]
+        return self.peeks[self.i]
 
     def next(self):
-        tok = self._peek[self.i]
+        tok = self.peeks[self.i]
         if tok[0] != EOF:  # never past the end: EOF stays EOF
             self.i += 1
         return tok

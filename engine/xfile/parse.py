@@ -31,6 +31,7 @@ from .tokens import (
 from .tree import DataObject, Guid, Reference, Tree
 from .values import ValueReader
 
+_UNSEEN = object()
 MAX_DEPTH = 256  # objects nested deeper than this are rejected (real skeletons stay below 100)
 
 
@@ -56,6 +57,7 @@ class _Parser:
         self.templates = Templates(self.declared, stream.float_bits, stream.source)
         self.reader = ValueReader(self.cur, self.templates)
         self.fast = FastReaders(self.templates) if fast else None
+        self._templates: dict = {}  # type as spelled -> its template (or None): looked up once
 
     def fail(self, tok, expected: str):
         return self.cur.error(tok[2], f"expected {expected}, found {describe(tok)}")
@@ -70,10 +72,12 @@ class _Parser:
         cur = self.cur
         objects: list[DataObject] = []
         stack: list[DataObject] = []
-        paths: list[str] = []  # "Frame 'Root'/Mesh 'body'" for each open object, for errors
+        peeks = cur.peeks
         while True:
             top = stack[-1] if stack else None
-            if cur.numbers_pending():
+            tok = peeks[cur.i]
+            kind = tok[0]
+            if cur.k < len(cur.chunk) or kind == NUMBERS:
                 if top is None or top.template is not None:
                     where = f"in {_label(top)} after its template members" if top else "at top level"
                     raise cur.error(cur.pending_offset(), f"unexpected number {where}; expected a "
@@ -81,10 +85,8 @@ class _Parser:
                 top.parts.append(cur.window().copy())
                 cur.skip(len(cur.chunk) - cur.k)
                 continue
-            tok = cur.peek()
-            kind = tok[0]
             if kind == NAME:
-                obj = self.open_object(stack, paths)
+                obj = self.open_object(stack)
                 (top.parts if top is not None else objects).append(obj)
                 stack.append(obj)
             elif kind == CBRACE:
@@ -92,7 +94,6 @@ class _Parser:
                     raise self.fail(tok, "a data object or template (this '}' closes nothing)")
                 cur.next()
                 stack.pop()
-                paths.pop()
             elif kind == OBRACE:
                 if top is None:
                     raise self.fail(tok, "a data object or template (references belong in objects)")
@@ -116,7 +117,7 @@ class _Parser:
             return None
         return Tree(self.stream.source, header, dict(self.declared), objects)
 
-    def open_object(self, stack: list[DataObject], paths: list[str]) -> DataObject:
+    def open_object(self, stack: list[DataObject]) -> DataObject:
         cur = self.cur
         type_tok = cur.next()
         if len(stack) >= MAX_DEPTH:
@@ -129,15 +130,19 @@ class _Parser:
             label = f"{short(type_tok[1])}{' ' + short(name) if name else ''}"
             raise self.fail(brace, f"'{{' to open {label}")
         guid = cur.next()[1] if cur.peek()[0] == GUID else None
-        template = self.templates.get(type_tok[1])
-        obj = DataObject(type_tok[1], name, guid, template, self.stream.position(type_tok[2]))
-        path = f"{paths[-1]}/{_label(obj)}" if paths else _label(obj)
-        paths.append(path)
+        kind = type_tok[1]
+        template = self._templates.get(kind, _UNSEEN)
+        if template is _UNSEEN:
+            template = self._templates[kind] = self.templates.get(kind)
+        obj = DataObject(kind, name, guid, template, self.stream.position(type_tok[2]))
         if template is not None:
             fast = self.fast.get(template) if self.fast is not None else None
             values = self.fast.read(fast, cur) if fast is not None else None
-            obj.values = values if values is not None else \
-                self.reader.read(self.templates.layout(template), path)
+            if values is None:
+                # "Frame 'Root'/Mesh 'body'": where the reader's messages say they are
+                path = "/".join(_label(o) for o in (*stack, obj))
+                values = self.reader.read(self.templates.layout(template), path)
+            obj.values = values
         return obj
 
     def reference(self) -> Reference:
@@ -177,6 +182,7 @@ class _Parser:
         declared = Template(name, guid, tuple(members), is_open, tuple(restrictions), position,
                             self.stream.source)
         self.templates.add(declared)
+        self._templates.clear()  # a type seen before its declaration now has one
 
     def member(self, index: int) -> Member:
         cur = self.cur

@@ -225,3 +225,12 @@ AnimationSet { Animation { { <AAAAAAAA-0000-0000-0000-000000000001> } AnimationK
     (mesh,) = xf.meshes
     assert xf.frames[0].meshes == [mesh] and xf.frames[1].meshes == [mesh]
     assert xf.animation_sets[0].animations[0].target == "A"
+
+
+def test_a_template_declared_after_objects_of_its_type_applies_from_there_on():
+    tree = read_tree(b"xof 0303txt 0032\nPoint a { 1; 2; }\n"
+                     b"template Point { <11111111-2222-3333-4444-555555555555> DWORD x; DWORD y; }\n"
+                     b"Point b { 3; 4; }\n")
+    first, second = tree.objects
+    assert first.template is None and [p.tolist() for p in first.data] == [[1.0, 2.0]]
+    assert second.template is not None and second.values == {"x": 3, "y": 4}
