@@ -6,9 +6,13 @@ run they are whitespace, which is what lets every exporter's style through: ``1;
 """
 from __future__ import annotations
 
+import bisect
 import re
 
+import numpy as np
+
 from . import numbers
+from .errors import XFileError
 from .tokens import (
     CBRACE,
     CBRACKET,
@@ -52,11 +56,28 @@ _WORD_BACK = 64  # a run's last word before a name: its separator is looked for 
 
 def lex_text(data: bytes, source: str, float_bits: int = 32, start: int = 16,
              inflated: bool = False) -> TokenStream:
+    # First with run ends found the quick way (_Stops); a file where that could differ from
+    # the exact way (a stray byte inside a run, which the number pass refuses), or with any
+    # error, is lexed again the exact way (_RunEnds), whose tokens or first error are the answer.
+    stops = _Stops.of(data)
+    if stops is not None:
+        try:
+            return _lex(data, source, float_bits, start, inflated, stops)
+        except (XFileError, _Inexact):
+            pass
+    return _lex(data, source, float_bits, start, inflated, _RunEnds(data))
+
+
+class _Inexact(Exception):
+    """The number pass refused a run that the quick run ends may have made too long."""
+
+
+def _lex(data: bytes, source: str, float_bits: int, start: int, inflated: bool,
+         run_ends) -> TokenStream:
     tokens: list = []
     spans: dict[int, tuple[int, int]] = {}  # token index -> numeric run span
     stream = TokenStream(source, tokens, float_bits, len(data), None, text=data, inflated=inflated)
     match = _TOKEN.match
-    run_ends = _RunEnds(data)
     pos, end = start, len(data)
     while True:
         m = match(data, pos)
@@ -105,8 +126,43 @@ def lex_text(data: bytes, source: str, float_bits: int = 32, start: int = 16,
         else:
             break
         pos = stop
-    _fill_numbers(data, tokens, spans, stream)
+    _fill_numbers(data, tokens, spans, stream, exact=isinstance(run_ends, _RunEnds))
     return stream
+
+
+class _Stops:
+    """Where numeric runs end, found the quick way: the first byte after ``;`` other than
+    ``e``/``E`` (names, braces, Latin-1), or a ``"``, ``#`` or ``/`` (strings and comments),
+    from a sorted list of such places made once. The other bytes that end a run (controls and
+    ``! $ % & ' ( ) * :``) are not looked for: the number pass refuses a run holding one, and
+    the file is then lexed the exact way. One comparison over the file and a flatnonzero,
+    against a translate of every byte (3x the time on tiny.x)."""
+
+    MAX_MARKS = 1 << 16  # quotes, hashes and slashes past this: the exact way
+
+    def __init__(self, data: bytes, places: list[int]):
+        self.data, self.places = data, places
+
+    @classmethod
+    def of(cls, data: bytes):
+        raw = np.frombuffer(data, np.uint8)
+        big = np.flatnonzero(raw > 0x3B)
+        big = big[(raw[big] | 0x20) != 0x65]
+        marks = []
+        for c in b'"#/':
+            at = data.find(c)
+            while at >= 0:
+                marks.append(at)
+                if len(marks) > cls.MAX_MARKS:
+                    return None
+                at = data.find(c, at + 1)
+        # disjoint (bytes above ';' and three below it): one sort, no union1d (1 ms here)
+        places = np.sort(np.concatenate((big, np.array(marks, np.int64)))) if marks else big
+        return cls(data, places.tolist())
+
+    def find(self, pos: int) -> int:
+        i = bisect.bisect_left(self.places, pos)
+        return self.places[i] if i < len(self.places) else len(self.data)
 
 
 class _RunEnds:
@@ -137,13 +193,15 @@ def _last_separator(data: bytes, start: int, stop: int) -> int:
     return max(data.rfind(bytes((c,)), start, stop) for c in _RUN_SEPARATORS)
 
 
-def _fill_numbers(data, tokens, spans, stream):
+def _fill_numbers(data, tokens, spans, stream, exact: bool):
     order = list(spans)
     view = memoryview(data)  # runs as views: joining them is the only copy
     runs = [view[s:e] for s, e in spans.values()]
     try:
         arrays = numbers.parse_runs(runs)
     except numbers.BadNumber as bad:
+        if not exact:
+            raise _Inexact from None
         offset = spans[order[bad.run]][0] + bad.offset
         text = bad.text[:40].decode("latin-1")
         raise stream.error(offset, f"expected a number, found '{text}'") from None

@@ -170,8 +170,10 @@ def _fast_chunk(pieces: list):
     """float64 arrays of the pieces, or None when one holds anything but plain decimals."""
     text = b" ".join([_PAD[1:], *pieces, b""])  # the pad, each piece and a space: one copy
     raw = np.frombuffer(text, np.uint8)
-    mask = raw > 0x2C  # - . 0-9 ; E e
     other = np.empty(len(raw), bool)  # one buffer for the other byte masks
+    if _stray_low_bytes(raw, other):
+        return None
+    mask = raw > 0x2C  # - . 0-9 ; E e
     mask &= np.not_equal(raw, 0x3B, out=other)
     mask |= np.equal(raw, 0x2B, out=other)
     edges = np.flatnonzero(np.not_equal(mask[1:], mask[:-1], out=other[1:]))
@@ -219,6 +221,17 @@ def _fast_chunk(pieces: list):
     offsets = np.cumsum([len(_PAD)] + [len(p) + 1 for p in pieces[:-1]])
     bounds = [0, *np.searchsorted(starts, offsets[1:]).tolist(), n]
     return [values[a:b] for a, b in itertools.pairwise(bounds)]
+
+
+def _stray_low_bytes(raw, out) -> bool:
+    """Whether a byte below "+" other than whitespace is in the chunk: control characters and
+    ! $ % & ' ( ) * end a numeric run (lex_text finds run ends without looking for them, and
+    lexes the file again the exact way when the number pass refuses them)."""
+    low = np.less(raw, 0x2B, out=out)
+    low &= raw != 0x20
+    t = raw - np.uint8(9)
+    low &= t > 4  # not \t \n \v \f \r
+    return bool(low.any())
 
 
 def _fixed_point(text: bytes, raw, ends, lanes, scratch):
