@@ -7,24 +7,30 @@ from __future__ import annotations
 
 import numpy as np
 
+from .errors import XFileError
 from .mesh import fail, members, numbers
 from .model import KEY_WIDTHS, Animation, AnimationKey, AnimationOptions, AnimationSet
 from .tree import DataObject
 
 
 def build_animation_set(ctx, obj: DataObject) -> AnimationSet:
-    animations = [build_animation(ctx, child) for child in obj.children
-                  if child.kind == "Animation"]
+    children = [child for child in obj.children if child.kind == "Animation"]
+    try:  # every key's numpy checks and conversion done once for the set
+        keys = _build_keys(ctx, [k for a in children for k in a.children if k.kind == "AnimationKey"])
+    except XFileError:
+        keys = None  # the keys one by one, in file order: the first bad one names the error
+    animations = [build_animation(ctx, child, keys) for child in children]
     last = [int(k.times.max()) for a in animations for k in a.keys if len(k.times)]
     return AnimationSet(obj.name, animations, ctx.ticks_per_second, ctx.ticks_source,
                         max(last, default=0), obj.position)
 
 
-def build_animation(ctx, obj: DataObject) -> Animation:
+def build_animation(ctx, obj: DataObject, built: dict | None = None) -> Animation:
     keys, options = [], None
     for child in obj.children:
         if child.kind == "AnimationKey":
-            keys.append(build_key(ctx, child))
+            key = built.get(id(child)) if built is not None else None
+            keys.append(key if key is not None else build_key(ctx, child))
         elif child.kind == "AnimationOptions":
             v = members(ctx, child, 2)
             options = AnimationOptions(open=int(v[0]) == 1, linear_positions=int(v[1]) == 1)
@@ -35,7 +41,38 @@ def build_animation(ctx, obj: DataObject) -> Animation:
     return Animation(obj.name, target, keys, options, obj.position)
 
 
-def build_key(ctx, obj: DataObject) -> AnimationKey:
+def _build_keys(ctx, objs: list[DataObject]) -> dict | None:
+    """id(AnimationKey object) -> AnimationKey for all of a set's keys, or None when one is
+    irregular (build_key then builds each and names the error): the checks of build_key on
+    all keys' concatenated counts and times, the values of each key width cast together."""
+    if not objs:
+        return {}
+    parts = [_key_parts(ctx, obj) for obj in objs]
+    sizes = [len(times) for _, times, _, _ in parts]
+    widths = np.repeat(np.array([KEY_WIDTHS[t] for t, *_ in parts]), sizes)
+    if (np.concatenate([counts for *_, counts, _ in parts]) != widths).any():
+        return None
+    times = np.concatenate([times for _, times, _, _ in parts])
+    starts = np.cumsum(sizes[:-1], dtype=np.int64)  # where each key after the first starts
+    down = times[1:] < times[:-1]
+    # a key's first time may be below the last key's last (keys without times start nothing)
+    down[starts[(starts > 0) & (starts < len(times))] - 1] = False
+    if down.any():
+        return None
+    values = {}
+    for width in {KEY_WIDTHS[t] for t, *_ in parts}:
+        rows = np.concatenate([flat for t, _, _, flat in parts if KEY_WIDTHS[t] == width])
+        values[width] = [rows.astype(np.float64).reshape(-1, width), 0]
+    built = {}
+    for obj, (key_type, times, _, _) in zip(objs, parts):
+        rows = values[KEY_WIDTHS[key_type]]
+        built[id(obj)] = AnimationKey(key_type, times, rows[0][rows[1]:rows[1] + len(times)])
+        rows[1] += len(times)
+    return built
+
+
+def _key_parts(ctx, obj: DataObject):
+    """(key type, times, counts, flat values) of an AnimationKey, its structure checked."""
     v = members(ctx, obj, 3)
     key_type = int(v[0])
     if key_type not in KEY_WIDTHS:
@@ -48,6 +85,11 @@ def build_key(ctx, obj: DataObject) -> AnimationKey:
     times = numbers(ctx, obj, cols[0], (-1,), "keys.time").astype(np.uint32, copy=False)
     counts = numbers(ctx, obj, timed[0], (-1,), "keys.tfkeys.nValues")
     flat = numbers(ctx, obj, timed[1], (-1,), "keys.tfkeys.values")
+    return key_type, times, counts, flat
+
+
+def build_key(ctx, obj: DataObject) -> AnimationKey:
+    key_type, times, counts, flat = _key_parts(ctx, obj)
     width = KEY_WIDTHS[key_type]
     if len(counts) and (counts != width).any():
         k = int(np.argmax(counts != width))

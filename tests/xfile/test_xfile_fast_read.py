@@ -152,3 +152,38 @@ def test_the_fast_readers_take_the_common_objects(monkeypatch):
                             lambda f, c, read=read, name=name: taken.append(name) or read(f, c))
     read_tree(text)
     assert taken == ["FrameTransformMatrix", "AnimationKey"]
+
+
+def _keys(xf):
+    return [(k.key_type, k.times, k.values) for s in xf.animation_sets for a in s.animations
+            for k in a.keys]
+
+
+@needs_corpus
+@pytest.mark.parametrize("name", corpus_files(loads=True))
+def test_animation_keys_built_together_equal_one_by_one(name, monkeypatch):
+    from xframe.xfile import anim, load
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        together = _keys(load(corpus_path(name)))
+        monkeypatch.setattr(anim, "_build_keys", lambda ctx, objs: None)
+        alone = _keys(load(corpus_path(name)))
+    assert len(together) == len(alone)
+    for (ta, ea, va), (tb, eb, vb) in zip(together, alone):
+        assert ta == tb and ea.dtype == eb.dtype and va.dtype == vb.dtype and va.shape == vb.shape
+        assert np.array_equal(ea, eb) and np.array_equal(va, vb)
+
+
+@pytest.mark.parametrize("second,message", [
+    ("2;2;0;3;1,2,3;;,10;3;4,5,6;;;", "AnimationKey: key 1 has 4 values"),  # the first key's error
+    ("7;1;0;3;1,2,3;;;", "AnimationKey: key 1 has 4 values")])
+def test_the_first_bad_key_in_file_order_names_the_error(second, message):
+    # key A has a value count that is not its type's; key B after it is fine or has a bad type
+    from xframe.xfile import load
+
+    text = ("xof 0303txt 0032\nFrame f { }\nAnimationSet s { Animation a { { f }\n"
+            "AnimationKey { 2; 2; 0;3;0,0,0;;, 9;4;1,1,1,1;;; }\n"
+            f"AnimationKey {{ {second} }} }} }}\n")
+    with pytest.raises(XFileError, match=message):
+        load(text.encode())
