@@ -20,7 +20,6 @@ import itertools
 
 import numpy as np
 
-from .templates import Templates, primitive, standard_templates
 from .tokens import STRING
 
 _DWORD_MAX = 2 ** 32 - 1
@@ -34,9 +33,9 @@ class FastReaders:
     """The fast reader of a template (or None), decided once per template of a file, and the
     checks and conversions its objects left for `finish`."""
 
-    def __init__(self, templates: Templates):
-        self.templates = templates
-        self.float = primitive("FLOAT", templates.float_bits).dtype
+    def __init__(self, templates):
+        self.templates = templates  # templates.Templates (not imported: parse imports this)
+        self.float = templates.primitive("FLOAT").dtype
         self._chosen: dict[int, object] = {}
         self._standard: dict[str, bool] = {}
         self.keys: list = []  # (the keys dict to fill, the (n, 2 + count) block, count)
@@ -54,11 +53,11 @@ class FastReaders:
         """The template and every template its members use have the standard members."""
         name = template.name
         if name not in self._standard:
-            std = standard_templates().get(name)
+            std = self.templates.standard(name)
             self._standard[name] = False  # a template reached again through itself: no
             same = std is not None and template.members == std.members
             for m in template.members if same else ():
-                if primitive(m.type) is None:
+                if self.templates.primitive(m.type) is None:
                     sub = self.templates.get(m.type)
                     same = sub is not None and self._is_standard(sub)
                     if not same:

@@ -115,6 +115,14 @@ class Templates:
             found = std.get(name) or _standard_lower().get(name.lower())
         return found
 
+    def primitive(self, name: str) -> Primitive | None:
+        """The primitive type called `name` in this file (FLOAT by its header), or None."""
+        return primitive(name, self.float_bits)
+
+    def standard(self, name: str) -> Template | None:
+        """The built-in declaration of the template called `name`, whatever the file declares."""
+        return standard_templates().get(name)
+
     def layout(self, template: Template) -> Layout:
         return self._layout(template, ())
 
