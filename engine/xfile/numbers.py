@@ -5,9 +5,9 @@ separators (whitespace, ``,`` ``;``). The fast path (plain decimals of at most 1
 after the sign: what exporters write) is vectorised over the bytes, about a megabyte of runs at
 a time (memory stays a few chunks, not a few copies of the file):
 
-- three byte comparisons mark the bytes of numbers (in a run, a byte above ``,`` other than
-  ``;``, or a ``+``) and one comparison of neighbours gives every number's first byte and the
-  byte after its last;
+- four byte comparisons mark the separators (whitespace, ``,`` and ``;``; every other byte is
+  a number's, a stray one included, which the word pass then refuses) and one comparison of
+  neighbours gives every number's first byte and the byte after its last;
 - the 8 bytes that end each number are gathered as one little-endian uint64 word (from an
   unaligned view of the text, no copy), the 8 before them only for the numbers longer than a
   word, and the bytes before the number masked off; per
@@ -171,11 +171,13 @@ def _fast_chunk(pieces: list):
     text = b" ".join([_PAD[1:], *pieces, b""])  # the pad, each piece and a space: one copy
     raw = np.frombuffer(text, np.uint8)
     other = np.empty(len(raw), bool)  # one buffer for the other byte masks
-    if _stray_low_bytes(raw, other):
-        return None
-    mask = raw > 0x2C  # - . 0-9 ; E e
-    mask &= np.not_equal(raw, 0x3B, out=other)
-    mask |= np.equal(raw, 0x2B, out=other)
+    # a number's bytes: all but the separators (whitespace , ;), so that a stray byte (a
+    # control, ! $ % & ' ( ) * :) is part of a number, which the word pass then refuses
+    mask = np.less_equal(raw - np.uint8(9), 4)  # \t \n \v \f \r
+    mask |= np.equal(raw, 0x20, out=other)
+    mask |= np.equal(raw, 0x2C, out=other)
+    mask |= np.equal(raw, 0x3B, out=other)
+    np.logical_not(mask, out=mask)
     edges = np.flatnonzero(np.not_equal(mask[1:], mask[:-1], out=other[1:]))
     edges += 1  # first byte, byte after the last, ...
     starts, ends = edges[0::2], edges[1::2]
@@ -221,17 +223,6 @@ def _fast_chunk(pieces: list):
     offsets = np.cumsum([len(_PAD)] + [len(p) + 1 for p in pieces[:-1]])
     bounds = [0, *np.searchsorted(starts, offsets[1:]).tolist(), n]
     return [values[a:b] for a, b in itertools.pairwise(bounds)]
-
-
-def _stray_low_bytes(raw, out) -> bool:
-    """Whether a byte below "+" other than whitespace is in the chunk: control characters and
-    ! $ % & ' ( ) * end a numeric run (lex_text finds run ends without looking for them, and
-    lexes the file again the exact way when the number pass refuses them)."""
-    low = np.less(raw, 0x2B, out=out)
-    low &= raw != 0x20
-    t = raw - np.uint8(9)
-    low &= t > 4  # not \t \n \v \f \r
-    return bool(low.any())
 
 
 def _fixed_point(text: bytes, raw, ends, lanes, scratch):
