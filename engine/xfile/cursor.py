@@ -9,6 +9,7 @@ is allocated.
 from __future__ import annotations
 
 import bisect
+import itertools
 
 import numpy as np
 
@@ -28,9 +29,9 @@ class Cursor:
         self.chunk = _EMPTY  # current numbers; the unread ones start at k
         self.k = 0
         self.segs = [(0, -1, 0)]  # (chunk offset, token index, value offset in that token)
-        lengths = np.fromiter((len(v) if t == NUMBERS else 0 for t, v, _ in self.tokens),
-                              np.int64, len(self.tokens))
-        self.after = np.concatenate((np.cumsum(lengths[::-1])[::-1], [0])).tolist()
+        # numbers from each token on, to the end of the file
+        lengths = [len(v) if t == NUMBERS else 0 for t, v, _ in reversed(self.tokens)]
+        self.after = [*itertools.accumulate(lengths)][::-1] + [0]
 
     # -- tokens ---------------------------------------------------------------------------
     def peek(self):

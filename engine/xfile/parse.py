@@ -139,9 +139,10 @@ class _Parser:
             fast = self.fast.get(template) if self.fast is not None else None
             values = self.fast.read(fast, cur) if fast is not None else None
             if values is None:
+                layout = self.templates.layout(template)
                 # "Frame 'Root'/Mesh 'body'": where the reader's messages say they are
-                path = "/".join(_label(o) for o in (*stack, obj))
-                values = self.reader.read(self.templates.layout(template), path)
+                values = self.reader.read(layout, "/".join(_label(o) for o in (*stack, obj))) \
+                    if layout.members else {}
             obj.values = values
         return obj
 
