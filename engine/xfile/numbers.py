@@ -14,9 +14,10 @@ a time (memory stays a few chunks, not a few copies of the file):
   word, SWAR finds the one lane that is not a digit and checks that it is the point, shifts the
   digits after the point down over it (so the word reads as the digits with a 0 appended) and
   joins the 8 digit lanes in three multiply-and-shift steps (1+1, 2+2, 4+4 digits);
-- when every point of a chunk stands the same d characters before its number's end ("%f" and
-  every fixed-precision exporter), one byte gather per number proves it and one masked shift
-  drops the point for all of them (the per-lane point search is for mixed widths);
+- a chunk whose first point stands d characters before its number's end ("%f" and every
+  fixed-precision exporter) is first read as if every point stood there: one masked shift
+  drops them all, and a point anywhere else shows as a lane that is not a digit, when the
+  chunk is read again with the per-lane point search (mixed widths);
 - the two words give ``m`` (the digits, times 10 when there is a point) and ``e`` (the digits
   from the point on, 0 without one), and ``value = m / 10**e``: with ``m < 10**15 < 2**53``
   both operands are exact doubles, so one IEEE division gives the correctly rounded decimal,
@@ -193,22 +194,16 @@ def _fast_chunk(pieces: list):
     # the word 8 before its end, the 8 before those (only long numbers read them) 16 before
     words = np.ndarray((len(text) - 7,), np.uint64, text, strides=(1,))
     points = b"." in text  # integers only (faces, indices): no point to look for
-    fixed = _fixed_point(text, raw, ends, lanes, other) if points else None
-    keep = np.empty(n, np.uint64)
-    value = words[ends - 8]  # (take would copy the overlapping view first)
-    value ^= _ZEROS
-    value &= _KEEP_HI.take(lanes, out=keep, mode="wrap")  # lanes 1..15: no check needed
-    got = _word(value, points) if fixed is None else _fixed_word(value, *fixed)
+    decimals = _decimals(text, ends) if points else None
+    got = _words(words, ends, lanes, longest, points, decimals)
+    if got is None and decimals is not None:  # points at other places too: each found alone
+        decimals = None
+        got = _words(words, ends, lanes, longest, points, None)
     if got is None:
         return None
     value, e = got
-    if longest > 8:
-        got = _first_words(words, ends, lanes, value, e, points, fixed)
-        if got is None:
-            return None
-        value, e = got
     values = value.astype(np.float64)
-    if fixed is not None:  # e: uint8 decimals
+    if decimals is not None:  # e: uint8 decimals
         e |= negative.view(np.uint8) << np.uint8(4)
         values /= _DIVISORS[e]  # (take with uint8 indices is 5x slower than this)
     elif points:
@@ -225,34 +220,47 @@ def _fast_chunk(pieces: list):
     return [values[a:b] for a, b in itertools.pairwise(bounds)]
 
 
-def _fixed_point(text: bytes, raw, ends, lanes, scratch):
-    """(d, has) when every point of the chunk stands d (1..7) characters before the end of its
-    number, as "%f" and every fixed-precision exporter write them: ``has`` marks the numbers
-    with a point. None otherwise (the general word path then finds each number's point)."""
-    first = text.find(b".")
-    k = int(np.searchsorted(ends, first, side="right"))  # the number holding the first point
-    if k == len(ends):
+def _decimals(text: bytes, ends) -> int | None:
+    """d (1..7) when the chunk's points that it samples stand d characters before their
+    numbers' ends: the fixed path then tries d for every number (as "%f" and every
+    fixed-precision exporter write them); None otherwise."""
+    n = len(text)
+    # the first point, the last, and the first after each quarter: mixed widths show in one of
+    # them most of the time (%g: in every one of 10 chunks of normal(0, 100)), and then no try
+    at = [text.find(b"."), *(text.find(b".", n * q // 4) for q in (1, 2, 3)), text.rfind(b".")]
+    at = np.array([a for a in at if a >= 0])
+    k = np.searchsorted(ends, at, side="right")  # the numbers holding them
+    if k[-1] == len(ends):
         return None
-    d = int(ends[k]) - first - 1
-    if not 0 < d < 8:
-        return None
-    has = lanes > d
-    has &= raw[ends - (d + 1)] == 46
-    # each marked number has its point there; no point anywhere else
-    if np.count_nonzero(has) != np.count_nonzero(np.equal(raw, 46, out=scratch)):
-        return None
-    return d, has
+    d = ends[k] - at - 1
+    return int(d[0]) if 0 < d[0] < 8 and (d == d[0]).all() else None
 
 
-def _fixed_word(x: np.ndarray, d: int, has: np.ndarray):
-    """_word where the point is lane 7 - d of every marked number: the lanes before it move up
-    over it, a 0 in front (one masked shift for all numbers), and e is d for marked ones."""
-    through = np.uint64((1 << 8 * (8 - d)) - 1)  # the lanes before the point, and the point
-    below = np.uint64((1 << 8 * (7 - d)) - 1)
-    low = has * through
+def _words(words, ends, lanes, longest: int, points: bool, decimals: int | None):
+    """(m, e) of every number (see the module's notes), or None when one is not plain."""
+    value = words[ends - 8]  # (take would copy the overlapping view first)
+    value ^= _ZEROS
+    value &= _KEEP_HI.take(lanes, mode="wrap")  # lanes 1..15: no check needed
+    got = _word(value, points) if decimals is None else _fixed_word(value, decimals)
+    if got is not None and longest > 8:
+        got = _first_words(words, ends, lanes, *got, points, decimals)
+    return got
+
+
+def _fixed_word(x: np.ndarray, d: int):
+    """_word for numbers whose point, if any, is lane 7 - d (the keep mask zeroed that lane of
+    numbers too short to have it there): the lanes before it move up over it, a 0 in front (one
+    masked shift for all numbers), and e is d for those. A point anywhere else is a lane that is
+    not a digit: None."""
+    p = 7 - d
+    low = x >> np.uint64(8 * p)
+    low &= np.uint64(0xFF)
+    has = low == 0x1E  # "." ^ "0"
+    through = np.uint64((1 << 8 * (p + 1)) - 1)  # the lanes before the point, and the point
+    np.multiply(has, through, out=low)
     low &= x
     x ^= low
-    low &= below
+    low &= np.uint64((1 << 8 * p) - 1)
     low <<= _U8
     x |= low
     odd = np.add(x, _NOT_DIGIT, out=low)
@@ -262,7 +270,7 @@ def _fixed_word(x: np.ndarray, d: int, has: np.ndarray):
     return _join_digits(x), has.view(np.uint8) * np.uint8(d)
 
 
-def _first_words(words, ends, lanes, value, e, points: bool, fixed=None):
+def _first_words(words, ends, lanes, value, e, points: bool, decimals=None):
     """Numbers longer than one word: their first 8 characters joined in front of the last 8;
     only those numbers' words are read when they are few (most exporters write 8 or fewer)."""
     few = np.flatnonzero(lanes > 8)
@@ -271,12 +279,12 @@ def _first_words(words, ends, lanes, value, e, points: bool, fixed=None):
     high = words[ends[few] - 16]
     high ^= _ZEROS
     high &= _KEEP_LO[lanes[few]]
-    if fixed is not None:  # the point is in the last word: the first holds digits only
+    if decimals is not None:  # the point is in the last word: the first holds digits only
         got = _word(high, False)
         if got is None:
             return None
         # the last word holds 7 digits of a number with a point, 8 of one without
-        scale = np.where(fixed[1][few], np.uint64(10_000_000), np.uint64(100_000_000))
+        scale = np.where(e[few] != 0, np.uint64(10_000_000), np.uint64(100_000_000))
         high = got[0]
         high *= scale
         last = value[few]

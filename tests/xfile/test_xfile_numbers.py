@@ -163,15 +163,20 @@ def test_fixed_precision_chunks_equal_float(decimals, values, data):
 def test_fixed_precision_is_declined_when_a_point_stands_elsewhere(monkeypatch):
     from xframe.xfile import numbers
 
-    seen = []
-    fixed = numbers._fixed_point
-    monkeypatch.setattr(numbers, "_fixed_point", lambda *a: seen.append(r := fixed(*a)) or r)
-    for run, expected in ((b"1.500000;2.25;-0.000001;", [1.5, 2.25, -0.000001]),  # mixed widths
-                          (b"1.5;25;0.25;", [1.5, 25.0, 0.25]),
+    tried, read = [], []
+    decimals, fixed = numbers._decimals, numbers._fixed_word
+    monkeypatch.setattr(numbers, "_decimals", lambda *a: tried.append(r := decimals(*a)) or r)
+    monkeypatch.setattr(numbers, "_fixed_word", lambda *a: read.append(r := fixed(*a)) or r)
+    values = [f"{v:f}" for v in np.linspace(-50, 50, 40)]
+    values[5] = "2.25"  # a width the sampled points do not show
+    for run, expected in ((";".join(values).encode(), [float(v) for v in values]),
+                          (b"1.5;25;0.25;", [1.5, 25.0, 0.25]),  # the last point says so
+                          (b"1.5;1.234567895;", [1.5, 1.234567895]),  # a point in a first word
                           (b"12.5;3;-4.5;", [12.5, 3.0, -4.5])):  # one width: taken
         (got,) = parse_runs([run])
         assert got.tolist() == expected
-    assert [s is None for s in seen] == [True, True, False]
-    for bad in (b"1.5;2.5.5;", b"1.5;2.5e;", b"1.5;-2-5;"):
+    assert tried == [6, None, None, 1]
+    assert [r is None for r in read] == [True, False]  # the first tried and refused
+    for bad in (b"1.5;2.5.5;", b"1.5;2.5e;", b"1.5;-2-5;", b"1.5;.;"):
         with pytest.raises(BadNumber):
             parse_runs([bad])
