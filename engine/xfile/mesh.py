@@ -33,11 +33,13 @@ def members(ctx, obj: DataObject, count: int) -> list:
 
 def numbers(ctx, obj, value, shape: tuple, what: str) -> np.ndarray:
     """A member that must be a numeric array of ``shape`` (-1: any length)."""
-    if not isinstance(value, np.ndarray) or value.ndim != len(shape) or any(
-            want not in (-1, got) for want, got in zip(shape, value.shape)):
-        got = value.shape if isinstance(value, np.ndarray) else type(value).__name__
-        raise fail(ctx, obj, f"{what}: expected numbers shaped {shape}, found {got}")
-    return value
+    got = value.shape if isinstance(value, np.ndarray) else None
+    if got == shape or got is not None and len(got) == len(shape) and (
+            (shape[0] == -1 or shape[0] == got[0]) if len(shape) == 1 else
+            all(want in (-1, n) for want, n in zip(shape, got))):  # 1-D without a generator
+        return value
+    found = got if got is not None else type(value).__name__
+    raise fail(ctx, obj, f"{what}: expected numbers shaped {shape}, found {found}")
 
 
 def faces(ctx, obj, value, what: str):
