@@ -52,3 +52,13 @@ STRAYS = [b"1;2;\x01;3;", b"1;2;$3;", b"1;(2);3;", b"1:2;", b"1;2;\x00;3;", b"1;
 def test_stray_bytes_in_a_run_lex_the_same(run, monkeypatch):
     for data in (b"xof 0303txt 0032\nThing { " + run + b" }\n", b"xof 0303txt 0032\n" + run):
         _same(data, monkeypatch)
+
+
+def test_many_quotes_take_the_exact_way(monkeypatch):
+    # past MAX_MARKS quotes, hashes and slashes the quick list is not made at all
+    data = b"xof 0303txt 0032\nThing { " + b" ".join(b'"s%d";' % i for i in range(10)) + b" 1;2; }\n"
+    monkeypatch.setattr(lx._Stops, "MAX_MARKS", 4)
+    assert lx._Stops.of(data) is None
+    _same(data, monkeypatch)
+    monkeypatch.setattr(lx._Stops, "MAX_MARKS", 1 << 16)
+    assert lx._Stops.of(data) is not None
