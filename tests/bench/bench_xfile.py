@@ -9,7 +9,9 @@ last two written by xframe.xfile.write_binary. Each figure is the median of ``--
 ``xframe.xfile.load`` calls on bytes already in memory (each run the median of 3 loads). When
 the ``assimp`` command (Debian assimp-utils) is installed, ``assimp info FILE -r`` runs once per
 run, alternating with ours so both see the same machine, and the median of its reported "import
-took approx. N seconds" gives the ratio (ours / assimp). Memory: the peak tracemalloc sees during
+took approx. N seconds" gives the ratio (ours / assimp); tiny.x's runs, ours and assimp's, are
+all on one core (both are single-threaded; the 2-core VM's cores differ in speed from moment to
+moment), the grid's keep every core for the threaded number pass. Memory: the peak tracemalloc sees during
 one load (the input bytes not counted) over the bytes of the arrays the file yields. Targets
 (issue 14): text >= 150 MB/s on the grid, binary >= 800 MB/s, tiny.x at most 0.8x assimp's
 import time, text memory <= 3x the arrays.
@@ -17,6 +19,7 @@ import time, text memory <= 3x the arrays.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import re
@@ -105,13 +108,31 @@ def assimp_once(path: Path) -> float | None:
     return float(m.group(1)) if m else None
 
 
-def measure(path: Path, runs: int) -> tuple[float, float | None]:
-    """Medians of our load and assimp's import, alternated so both see the same machine."""
+@contextlib.contextmanager
+def one_core():
+    """This process, and the assimp processes it starts, on one CPU: on a VM whose cores run at
+    different speeds from moment to moment, a single-threaded load on one core against an
+    import on the other compares the cores. A no-op where affinity cannot be set."""
+    if not hasattr(os, "sched_setaffinity"):
+        yield
+        return
+    cpus = os.sched_getaffinity(0)
+    os.sched_setaffinity(0, {min(cpus)})
+    try:
+        yield
+    finally:
+        os.sched_setaffinity(0, cpus)
+
+
+def measure(path: Path, runs: int, pin: bool = False) -> tuple[float, float | None]:
+    """Medians of our load and assimp's import, alternated so both see the same machine (and,
+    with pin, the same core)."""
     data = path.read_bytes()
     ours, theirs = [], []
-    for _ in range(runs):
-        ours.append(median_load(data, 3))
-        theirs.append(assimp_once(path))
+    with one_core() if pin else contextlib.nullcontext():
+        for _ in range(runs):
+            ours.append(median_load(data, 3))
+            theirs.append(assimp_once(path))
     known = [t for t in theirs if t is not None]
     return statistics.median(ours), statistics.median(known) if known else None
 
@@ -138,7 +159,9 @@ def main(argv=None) -> int:
         for label, fmt, path in files:
             data = path.read_bytes()
             xf = load(data)
-            ours, theirs = measure(path, args.runs)
+            # tiny.x loads on one thread, as assimp imports: both on one core; the grid's text
+            # parses its numbers on a thread per core, so its files keep every core
+            ours, theirs = measure(path, args.runs, pin=label == "tiny.x")
             # MSZIP files: also the rate over the inflated size (the work after inflating)
             inflated = int.from_bytes(data[16:20], "little") if fmt == "bzip" else len(data)
             rows.append({
