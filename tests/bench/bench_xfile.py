@@ -124,17 +124,20 @@ def one_core():
         os.sched_setaffinity(0, cpus)
 
 
-def measure(path: Path, runs: int, pin: bool = False) -> tuple[float, float | None]:
+def measure(path: Path, runs: int, pin: bool = False):
     """Medians of our load and assimp's import, alternated so both see the same machine (and,
-    with pin, the same core)."""
+    with pin, the same core), and the median of each run's ratio (a run's loads against the
+    import right after them: what the machine's drift between runs does not move)."""
     data = path.read_bytes()
     ours, theirs = [], []
     with one_core() if pin else contextlib.nullcontext():
         for _ in range(runs):
             ours.append(median_load(data, 3))
             theirs.append(assimp_once(path))
+    pairs = [a / b for a, b in zip(ours, theirs) if b]
     known = [t for t in theirs if t is not None]
-    return statistics.median(ours), statistics.median(known) if known else None
+    return (statistics.median(ours), statistics.median(known) if known else None,
+            statistics.median(pairs) if pairs else None)
 
 
 def main(argv=None) -> int:
@@ -161,7 +164,7 @@ def main(argv=None) -> int:
             xf = load(data)
             # tiny.x loads on one thread, as assimp imports: both on one core; the grid's text
             # parses its numbers on a thread per core, so its files keep every core
-            ours, theirs = measure(path, args.runs, pin=label == "tiny.x")
+            ours, theirs, paired = measure(path, args.runs, pin=label == "tiny.x")
             # MSZIP files: also the rate over the inflated size (the work after inflating)
             inflated = int.from_bytes(data[16:20], "little") if fmt == "bzip" else len(data)
             rows.append({
@@ -171,6 +174,7 @@ def main(argv=None) -> int:
                 "inflated_mb_per_s": round(inflated / ours / 1e6, 1),
                 "assimp_seconds": theirs,
                 "ratio_to_assimp": None if theirs is None else round(ours / theirs, 2),
+                "paired_ratio": None if paired is None else round(paired, 2),
                 "target_mb_per_s": TARGETS.get(fmt),
                 "memory_ratio": round(memory_ratio(data), 2),
             })
@@ -178,12 +182,12 @@ def main(argv=None) -> int:
         print(json.dumps(rows, indent=1))
     else:
         print(f"{'file':32} {'MB':>7} {'seconds':>9} {'MB/s':>7} {'assimp s':>9} {'ratio':>6} "
-              f"{'memory':>7}")
+              f"{'paired':>6} {'memory':>7}")
         for r in rows:
             a = "-" if r["assimp_seconds"] is None else f"{r['assimp_seconds']:.4f}"
-            q = "-" if r["ratio_to_assimp"] is None else f"{r['ratio_to_assimp']:.2f}"
+            q, p = ("-" if r[k] is None else f"{r[k]:.2f}" for k in ("ratio_to_assimp", "paired_ratio"))
             print(f"{r['file']:32} {r['bytes'] / 1e6:7.2f} {r['seconds']:9.4f} "
-                  f"{r['mb_per_s']:7.1f} {a:>9} {q:>6} {r['memory_ratio']:6.2f}x")
+                  f"{r['mb_per_s']:7.1f} {a:>9} {q:>6} {p:>6} {r['memory_ratio']:6.2f}x")
     return 0
 
 
