@@ -20,9 +20,10 @@ import itertools
 
 import numpy as np
 
-from .tokens import STRING
+from .tokens import COMMA, NUMBERS, SEMICOLON, STRING
 
 _DWORD_MAX = 2 ** 32 - 1
+_MORE = (NUMBERS, SEMICOLON, COMMA)  # tokens after which Cursor.window may find more numbers
 
 
 def _whole(value: float) -> bool:
@@ -134,7 +135,10 @@ def _window(cur, least: int):
     """The numbers from the cursor on (merged across tokens), or None when fewer than least."""
     if cur.k >= len(cur.chunk) and not cur.load_chunk():
         return None
-    window = cur.window()
+    if cur.peeks[cur.i][0] in _MORE:  # numbers may go on past this token
+        window = cur.window()
+    else:  # the usual case: the current token's numbers are all there is
+        window = cur.chunk[cur.k:] if cur.k else cur.chunk
     return window if len(window) >= least else None
 
 
