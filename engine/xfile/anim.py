@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from .errors import XFileError
+from .fast_read import cast_together
 from .mesh import fail, members, numbers
 from .model import KEY_WIDTHS, Animation, AnimationKey, AnimationOptions, AnimationSet
 from .tree import DataObject
@@ -59,16 +60,9 @@ def _build_keys(ctx, objs: list[DataObject]) -> dict | None:
     down[starts[(starts > 0) & (starts < len(times))] - 1] = False
     if down.any():
         return None
-    values = {}
-    for width in {KEY_WIDTHS[t] for t, *_ in parts}:
-        rows = np.concatenate([flat for t, _, _, flat in parts if KEY_WIDTHS[t] == width])
-        values[width] = [rows.astype(np.float64).reshape(-1, width), 0]
-    built = {}
-    for obj, (key_type, times, _, _) in zip(objs, parts):
-        rows = values[KEY_WIDTHS[key_type]]
-        built[id(obj)] = AnimationKey(key_type, times, rows[0][rows[1]:rows[1] + len(times)])
-        rows[1] += len(times)
-    return built
+    values = cast_together([flat.reshape(-1, KEY_WIDTHS[t]) for t, _, _, flat in parts], np.float64)
+    return {id(obj): AnimationKey(key_type, times, rows)
+            for obj, (key_type, times, _, _), rows in zip(objs, parts, values)}
 
 
 def _key_parts(ctx, obj: DataObject):

@@ -33,7 +33,8 @@ _IDENTITY = np.eye(4)
 
 
 class _Context:
-    def __init__(self, tree: Tree, base_dir: Path | None, texture_dirs=(), every=None):
+    def __init__(self, tree: Tree, base_dir: Path | None, texture_dirs, every: list[DataObject]):
+        """every: the tree's objects, parents first (tree.walk())."""
         self.tree = tree
         self.source = tree.source
         self.base_dir = base_dir
@@ -43,7 +44,7 @@ class _Context:
         for obj in tree.objects:  # top level wins over nested objects of the same name
             if obj.name:
                 self.by_name.setdefault(obj.name, obj)
-        for obj in every if every is not None else tree.walk():
+        for obj in every:
             if obj.name:
                 self.by_name.setdefault(obj.name, obj)
             if obj.guid:

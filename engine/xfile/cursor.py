@@ -43,9 +43,6 @@ class Cursor:
             self.i += 1
         return tok
 
-    def numbers_pending(self) -> bool:
-        return self.k < len(self.chunk) or self.peek()[0] == NUMBERS
-
     def pending_offset(self) -> int:
         if self.k < len(self.chunk):
             return self.offset_of(self.mark(), 0)

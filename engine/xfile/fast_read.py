@@ -91,16 +91,11 @@ class FastReaders:
         if (whole != times).any():
             return False
         counts = counts.astype(np.uint32)
-        # the values of keys of one width (16 for matrices, 4, 3) converted together, then
-        # each key's rows sliced off in order (slices: np.split costs microseconds a piece)
-        values = {width: [np.concatenate([b[:, 2:] for b in blocks if b.shape[1] == width])
-                          .astype(self.float), 0] for width in {b.shape[1] for b in blocks}}
-        for (keys, block, _), a, b in zip(self.keys, *_bounds(sizes)):
+        values = cast_together([b[:, 2:] for b in blocks], self.float)  # by key width: 16, 4, 3
+        for (keys, _, _), a, b, rows in zip(self.keys, *_bounds(sizes), values):
             keys["time"] = whole[a:b]
             keys["tfkeys"]["nValues"] = counts[a:b]
-            rows = values[block.shape[1]]
-            keys["tfkeys"]["values"] = rows[0][rows[1]:rows[1] + len(block)].reshape(-1)
-            rows[1] += len(block)
+            keys["tfkeys"]["values"] = rows.reshape(-1)
         return True
 
     def _finish_skins(self) -> bool:
@@ -129,6 +124,19 @@ class FastReaders:
 def _bounds(sizes: list[int]):
     ends = list(itertools.accumulate(sizes))
     return [0, *ends[:-1]], ends
+
+
+def cast_together(parts: list[np.ndarray], dtype) -> list[np.ndarray]:
+    """Each 2-D part cast to dtype, in order; the parts with the same column count in one cast,
+    then sliced back (a cast per part costs more than the slicing; np.split costs microseconds
+    a piece)."""
+    out: list = [None] * len(parts)
+    for width in {p.shape[1] for p in parts}:
+        group = [i for i, p in enumerate(parts) if p.shape[1] == width]
+        rows, at = np.concatenate([parts[i] for i in group]).astype(dtype), 0
+        for i in group:
+            out[i], at = rows[at:at + len(parts[i])], at + len(parts[i])
+    return out
 
 
 def _window(cur, least: int):

@@ -2,8 +2,9 @@
 
 A run holds only what the lexer puts in one: the bytes of numbers (``0-9 . - + e E``) and
 separators (whitespace, ``,`` ``;``). The fast path (plain decimals of at most 15 characters
-after the sign: what exporters write) is vectorised over the bytes, about a megabyte of runs at
-a time (memory stays a few chunks, not a few copies of the file):
+after the sign: what exporters write) is vectorised over the bytes, 256 KiB of runs at a
+time (1 MiB, a chunk per thread, for files from 4 MB on; memory stays a few chunks, not a few
+copies of the file):
 
 - four byte comparisons mark the separators (whitespace, ``,`` and ``;``; every other byte is
   a number's, a stray one included, which the word pass then refuses) and one comparison of

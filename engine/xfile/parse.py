@@ -31,7 +31,6 @@ from .tokens import (
 from .tree import DataObject, Guid, Reference, Tree
 from .values import ValueReader
 
-_UNSEEN = object()
 MAX_DEPTH = 256  # objects nested deeper than this are rejected (real skeletons stay below 100)
 
 
@@ -57,7 +56,6 @@ class _Parser:
         self.templates = Templates(self.declared, stream.float_bits, stream.source)
         self.reader = ValueReader(self.cur, self.templates)
         self.fast = FastReaders(self.templates) if fast else None
-        self._templates: dict = {}  # type as spelled -> its template (or None): looked up once
 
     def fail(self, tok, expected: str):
         return self.cur.error(tok[2], f"expected {expected}, found {describe(tok)}")
@@ -130,11 +128,8 @@ class _Parser:
             label = f"{short(type_tok[1])}{' ' + short(name) if name else ''}"
             raise self.fail(brace, f"'{{' to open {label}")
         guid = cur.next()[1] if cur.peek()[0] == GUID else None
-        kind = type_tok[1]
-        template = self._templates.get(kind, _UNSEEN)
-        if template is _UNSEEN:
-            template = self._templates[kind] = self.templates.get(kind)
-        obj = DataObject(kind, name, guid, template, self.stream.position(type_tok[2]))
+        template = self.templates.get(type_tok[1])
+        obj = DataObject(type_tok[1], name, guid, template, self.stream.position(type_tok[2]))
         if template is not None:
             fast = self.fast.get(template) if self.fast is not None else None
             values = self.fast.read(fast, cur) if fast is not None else None
@@ -183,7 +178,6 @@ class _Parser:
         declared = Template(name, guid, tuple(members), is_open, tuple(restrictions), position,
                             self.stream.source)
         self.templates.add(declared)
-        self._templates.clear()  # a type seen before its declaration now has one
 
     def member(self, index: int) -> Member:
         cur = self.cur

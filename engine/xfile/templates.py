@@ -103,16 +103,21 @@ class Templates:
         self.source = source
         self._layouts: dict[int, Layout] = {}
         self._lower = {name.lower(): t for name, t in declared.items()}
+        self._found: dict[str, Template | None] = {}  # name as spelled -> get()'s answer
 
     def add(self, template: Template) -> None:
         self.declared[template.name] = template
         self._lower[template.name.lower()] = template
+        self._found.clear()  # a name looked up before this declaration may find it now
 
     def get(self, name: str) -> Template | None:
+        if name in self._found:
+            return self._found[name]
         found = self.declared.get(name) or self._lower.get(name.lower())
         if found is None:
             std = standard_templates()
             found = std.get(name) or _standard_lower().get(name.lower())
+        self._found[name] = found
         return found
 
     def primitive(self, name: str) -> Primitive | None:
