@@ -165,9 +165,8 @@ class SceneGpu:
 
     def _build(self, ctx) -> None:
         device, scene = ctx.device, self.scene
-        # the worlds object_buffer holds, and whether it holds them yet (a fresh buffer: no)
-        self._uploaded = np.zeros((len(scene.instances), 4, 4), np.float32)
-        self._written = False
+        # the worlds object_buffer holds; NaN (equal to nothing) until the fresh buffer is written
+        self._uploaded = np.full((len(scene.instances), 4, 4), np.nan, np.float32)
         self.frame_layout = ctx.pipelines.bind_group_layout("frame", FRAME_ENTRIES)
         self.texture_layout = ctx.pipelines.bind_group_layout("texture", TEXTURE_ENTRIES)
         # meshes drawn only skinned live in xframe.gpu.skinning's buffers, not here
@@ -329,10 +328,9 @@ class SceneGpu:
         if scene.instances:
             # no copy when worlds is already contiguous float32 (DrawList keeps it so)
             worlds = np.ascontiguousarray(scene.worlds, np.float32)
-            if not (self._written and np.array_equal(worlds, self._uploaded)):
+            if not np.array_equal(worlds, self._uploaded):
                 self.ctx.queue.write_buffer(self.object_buffer, 0, worlds)
                 np.copyto(self._uploaded, worlds)
-                self._written = True
         if self._shadow_jobs:
             for plane, casters, out in self._shadow_jobs:
                 shadow_worlds(scene.worlds, casters, plane, scene.light.direction, out)
